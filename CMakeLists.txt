@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.16.3)
+# ITK's CMake configuration needs the C language as well as C++.
+project(DeformableBiomechanicalModels VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_CXX_STANDARD)
+  set(CMAKE_CXX_STANDARD 14) # ITK 5.2's own standard; the module stays within it.
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+endif()
+
+option(DBM_ENABLE_SANITIZERS "Build the module, tests and examples with AddressSanitizer and UBSan" OFF)
+option(DBM_BUILD_BENCHMARKS "Build the Google Benchmark programs bench_<stage>" ON)
+option(DBM_BUILD_EXAMPLES "Build the example programs" ON)
+option(DBM_FORCE_STANDALONE "Build with plain CMake targets even if ITKModuleExternal.cmake is available" OFF)
+
+if(DBM_ENABLE_SANITIZERS)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# VTK is not an ITK module: find it before either ITK path (it is used by src/ only, for file IO).
+find_package(VTK 9 REQUIRED COMPONENTS IOXML IOLegacy CommonDataModel CommonCore)
+
+# The module's headers live in include/itk so that users write #include "itkName.h" as for ITK.
+set(DeformableBiomechanicalModels_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include/itk
+                                               ${CMAKE_CURRENT_BINARY_DIR}/include)
+set(DeformableBiomechanicalModels_LIBRARIES DeformableBiomechanicalModels)
+set(DeformableBiomechanicalModels_SYSTEM_INCLUDE_DIRS "")
+
+if(ITK_SOURCE_DIR AND NOT DBM_STANDALONE)
+  # Mode 1: inside ITK's source tree (Modules/Remote or Modules/External).
+  itk_module_impl()
+  return()
+endif()
+
+find_package(ITK 5.2 REQUIRED)
+if(EXISTS "${ITK_CMAKE_DIR}/ITKModuleExternal.cmake" AND NOT DBM_FORCE_STANDALONE)
+  # Mode 2: against an ITK build tree; ITK's macros build the library, tests and wrapping.
+  list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
+  include(ITKModuleExternal)
+  return()
+endif()
+
+# Mode 3: standalone against an installed ITK (Debian's ITK 5.2.1 ships no ITKModuleExternal.cmake).
+# itk-module.cmake stays the single list of ITK dependencies: read it through a local itk_module().
+set(DBM_STANDALONE ON)
+macro(itk_module _name)
+  set(_dbm_mode "")
+  set(DBM_ITK_DEPENDS "")
+  set(DBM_ITK_TEST_DEPENDS "")
+  foreach(_arg ${ARGN})
+    if("${_arg}" MATCHES "^(DEPENDS|COMPILE_DEPENDS|PRIVATE_DEPENDS|TEST_DEPENDS|DESCRIPTION|FACTORY_NAMES)$")
+      set(_dbm_mode "${_arg}")
+    elseif("${_arg}" MATCHES "^(ENABLE_SHARED|EXCLUDE_FROM_DEFAULT)$")
+      set(_dbm_mode "")
+    elseif(_dbm_mode MATCHES "DEPENDS$" AND NOT _dbm_mode STREQUAL "TEST_DEPENDS")
+      list(APPEND DBM_ITK_DEPENDS ${_arg})
+    elseif(_dbm_mode STREQUAL "TEST_DEPENDS")
+      list(APPEND DBM_ITK_TEST_DEPENDS ${_arg})
+    endif()
+  endforeach()
+endmacro()
+include(${CMAKE_CURRENT_SOURCE_DIR}/itk-module.cmake)
+# ITKGoogleTest exports no library in Debian's ITK: GoogleTest comes from find_package(GTest).
+list(REMOVE_ITEM DBM_ITK_TEST_DEPENDS ITKGoogleTest)
+find_package(ITK 5.2 REQUIRED COMPONENTS ${DBM_ITK_DEPENDS} ${DBM_ITK_TEST_DEPENDS})
+# Registers ITK's image/mesh/transform IO factories ("Could not create IO object" otherwise).
+include(${ITK_USE_FILE})
+
+include(GNUInstallDirs)
+set(DBM_INSTALL_INCLUDE_DIR ${CMAKE_INSTALL_INCLUDEDIR}/DeformableBiomechanicalModels)
+set(DBM_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/DeformableBiomechanicalModels)
+
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(DBM_WARNING_FLAGS -Wall -Wextra)
+endif()
+
+add_subdirectory(src)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(test)
+endif()
+if(DBM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+install(DIRECTORY include/itk/ DESTINATION ${DBM_INSTALL_INCLUDE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(CMake/DeformableBiomechanicalModelsConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/DeformableBiomechanicalModelsConfig.cmake
+  INSTALL_DESTINATION ${DBM_INSTALL_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/DeformableBiomechanicalModelsConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/DeformableBiomechanicalModelsConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/DeformableBiomechanicalModelsConfigVersion.cmake
+        DESTINATION ${DBM_INSTALL_CMAKE_DIR})
+install(EXPORT DeformableBiomechanicalModelsTargets NAMESPACE DeformableBiomechanicalModels::
+        DESTINATION ${DBM_INSTALL_CMAKE_DIR})

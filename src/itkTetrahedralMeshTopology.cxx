@@ -1,0 +1,213 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkTetrahedralMeshTopology.h"
+#include "itkTetrahedronGeometry.h"
+
+#include <algorithm>
+
+namespace itk
+{
+
+TetrahedralMeshTopology::TetrahedralMeshTopology(const std::vector<TetrahedronType> & tets,
+                                                 SizeValueType                        numberOfPoints)
+  : m_NumberOfPoints(numberOfPoints)
+  , m_Tetrahedra(tets)
+{
+  this->Build();
+}
+
+TetrahedralMeshTopology::TetrahedralMeshTopology(const BiomechanicalModel * model)
+{
+  if (model == nullptr)
+  {
+    itkGenericExceptionMacro("TetrahedralMeshTopology: the model is null");
+  }
+  m_NumberOfPoints = model->GetNumberOfPoints();
+  m_Tetrahedra = model->GetTetrahedra();
+  this->Build();
+}
+
+std::vector<TetrahedralMeshTopology::PointType>
+TetrahedralMeshTopology::GetPositions(const BiomechanicalModel * model)
+{
+  std::vector<PointType> positions(model->GetNumberOfPoints());
+  for (auto it = model->GetPoints()->Begin(); it != model->GetPoints()->End(); ++it)
+  {
+    if (it.Index() >= positions.size())
+    {
+      itkGenericExceptionMacro("vertex ids must run from 0 to " << positions.size() - 1 << ", found " << it.Index());
+    }
+    positions[it.Index()] = it.Value();
+  }
+  return positions;
+}
+
+void
+TetrahedralMeshTopology::Build()
+{
+  const SizeValueType numberOfTets = m_Tetrahedra.size();
+  for (SizeValueType t = 0; t < numberOfTets; ++t)
+  {
+    for (const IdType v : m_Tetrahedra[t])
+    {
+      if (v >= m_NumberOfPoints)
+      {
+        itkGenericExceptionMacro("tetrahedron " << t << " refers to vertex " << v << ", but the mesh has "
+                                                << m_NumberOfPoints << " vertices");
+      }
+    }
+  }
+
+  // Outward faces of a positively oriented tetrahedron (0,1,2,3); face k is opposite vertex k.
+  static constexpr unsigned int faceVertices[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  struct FaceRecord
+  {
+    std::array<IdType, 3> key;
+    IdType                tet;
+    unsigned int          face;
+  };
+  std::vector<FaceRecord> faces;
+  faces.reserve(4 * numberOfTets);
+  for (SizeValueType t = 0; t < numberOfTets; ++t)
+  {
+    for (unsigned int f = 0; f < 4; ++f)
+    {
+      FaceRecord r{ { m_Tetrahedra[t][faceVertices[f][0]],
+                      m_Tetrahedra[t][faceVertices[f][1]],
+                      m_Tetrahedra[t][faceVertices[f][2]] },
+                    t,
+                    f };
+      std::sort(r.key.begin(), r.key.end());
+      faces.push_back(r);
+    }
+  }
+  std::sort(faces.begin(), faces.end(), [](const FaceRecord & a, const FaceRecord & b) {
+    return a.key < b.key || (a.key == b.key && a.tet < b.tet);
+  });
+
+  m_BoundaryTriangles.clear();
+  m_BoundaryTriangleTetrahedra.clear();
+  m_IsSurfaceVertex.assign(m_NumberOfPoints, 0);
+  for (SizeValueType i = 0; i < faces.size();)
+  {
+    SizeValueType j = i + 1;
+    while (j < faces.size() && faces[j].key == faces[i].key)
+    {
+      ++j;
+    }
+    if (j - i > 2)
+    {
+      itkGenericExceptionMacro("face (" << faces[i].key[0] << ", " << faces[i].key[1] << ", " << faces[i].key[2]
+                                        << ") is shared by " << j - i
+                                        << " tetrahedra; a tetrahedral mesh face has at most two");
+    }
+    if (j - i == 1)
+    {
+      const TetrahedronType & tet = m_Tetrahedra[faces[i].tet];
+      const unsigned int *    fv = faceVertices[faces[i].face];
+      m_BoundaryTriangles.push_back({ tet[fv[0]], tet[fv[1]], tet[fv[2]] });
+      m_BoundaryTriangleTetrahedra.push_back(faces[i].tet);
+      for (unsigned int k = 0; k < 3; ++k)
+      {
+        m_IsSurfaceVertex[tet[fv[k]]] = 1;
+      }
+    }
+    i = j;
+  }
+  m_SurfaceVertices.clear();
+  for (IdType v = 0; v < m_NumberOfPoints; ++v)
+  {
+    if (m_IsSurfaceVertex[v])
+    {
+      m_SurfaceVertices.push_back(v);
+    }
+  }
+
+  // Edges: the six of each tetrahedron, made unique.
+  m_Edges.clear();
+  m_Edges.reserve(6 * numberOfTets);
+  for (const auto & tet : m_Tetrahedra)
+  {
+    for (unsigned int a = 0; a < 4; ++a)
+    {
+      for (unsigned int b = a + 1; b < 4; ++b)
+      {
+        m_Edges.emplace_back(std::min(tet[a], tet[b]), std::max(tet[a], tet[b]));
+      }
+    }
+  }
+  std::sort(m_Edges.begin(), m_Edges.end());
+  m_Edges.erase(std::unique(m_Edges.begin(), m_Edges.end()), m_Edges.end());
+
+  // Vertex-to-tetrahedron adjacency in compressed rows.
+  m_VertexTetrahedraOffsets.assign(m_NumberOfPoints + 1, 0);
+  for (const auto & tet : m_Tetrahedra)
+  {
+    for (const IdType v : tet)
+    {
+      ++m_VertexTetrahedraOffsets[v + 1];
+    }
+  }
+  for (SizeValueType v = 0; v < m_NumberOfPoints; ++v)
+  {
+    m_VertexTetrahedraOffsets[v + 1] += m_VertexTetrahedraOffsets[v];
+  }
+  m_VertexTetrahedra.resize(4 * numberOfTets);
+  std::vector<SizeValueType> fill(m_VertexTetrahedraOffsets.begin(), m_VertexTetrahedraOffsets.end() - 1);
+  for (SizeValueType t = 0; t < numberOfTets; ++t)
+  {
+    for (const IdType v : m_Tetrahedra[t])
+    {
+      m_VertexTetrahedra[fill[v]++] = t;
+    }
+  }
+}
+
+std::vector<TetrahedralMeshTopology::VectorType>
+TetrahedralMeshTopology::ComputeVertexNormals(const std::vector<PointType> & positions) const
+{
+  if (positions.size() != m_NumberOfPoints)
+  {
+    itkGenericExceptionMacro("ComputeVertexNormals: " << positions.size() << " positions given for a mesh of "
+                                                      << m_NumberOfPoints << " vertices");
+  }
+  VectorType zero;
+  zero.Fill(0.0);
+  std::vector<VectorType> normals(m_NumberOfPoints, zero);
+  for (const auto & tri : m_BoundaryTriangles)
+  {
+    // The cross product's length is twice the area: summing it weights each face by its area.
+    const VectorType n =
+      TetrahedronGeometry::Cross(positions[tri[1]] - positions[tri[0]], positions[tri[2]] - positions[tri[0]]);
+    for (const IdType v : tri)
+    {
+      normals[v] += n;
+    }
+  }
+  for (auto & n : normals)
+  {
+    const double norm = n.GetNorm();
+    if (norm > 0.0)
+    {
+      n /= norm;
+    }
+  }
+  return normals;
+}
+
+} // end namespace itk

@@ -1,0 +1,42 @@
+# GoogleTest suites, named after the class they test. Few executables with many tests each: every file that
+# includes ITK headers takes about 10 s to compile.
+# VTK is found again here: inside ITK's tree, ITK enters test/ from its own top level where the module's
+# imported VTK targets are not visible.
+find_package(VTK 9 REQUIRED COMPONENTS IOXML IOLegacy CommonDataModel CommonCore)
+
+set(DBM_GTESTS
+  itkBiomechanicalModelGTest.cxx
+  itkBiomechanicalModelIOGTest.cxx
+  )
+
+# Tests that read ../shared/data find it through this definition and skip when it is absent.
+get_filename_component(DBM_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+if(NOT DBM_STANDALONE)
+  itk_module_test()
+  creategoogletestdriver(DeformableBiomechanicalModels "${DeformableBiomechanicalModels-Test_LIBRARIES};VTK::IOXML;VTK::IOLegacy" "${DBM_GTESTS}")
+  target_compile_definitions(DeformableBiomechanicalModelsGTestDriver PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}")
+  return()
+endif()
+
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(DeformableBiomechanicalModelsGTests ${DBM_GTESTS})
+target_link_libraries(DeformableBiomechanicalModelsGTests PRIVATE DeformableBiomechanicalModels ${ITK_LIBRARIES}
+  VTK::IOXML VTK::IOLegacy VTK::CommonDataModel GTest::gtest GTest::gtest_main)
+target_compile_options(DeformableBiomechanicalModelsGTests PRIVATE ${DBM_WARNING_FLAGS})
+target_compile_definitions(DeformableBiomechanicalModelsGTests PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}")
+gtest_discover_tests(DeformableBiomechanicalModelsGTests DISCOVERY_MODE PRE_TEST
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES TIMEOUT 600)
+
+# A downstream project that find_package()s the installed module and runs a small ITK pipeline with it.
+if(NOT DBM_ENABLE_SANITIZERS)
+  add_test(NAME DownstreamClient.FindPackageAndRun
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCLIENT_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-work -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/RunDownstreamClient.cmake)
+  set_tests_properties(DownstreamClient.FindPackageAndRun PROPERTIES TIMEOUT 900)
+endif()
+
+if(DBM_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()

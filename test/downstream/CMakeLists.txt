@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.16.3)
+project(DownstreamClient LANGUAGES C CXX)
+set(CMAKE_CXX_STANDARD 14)
+find_package(DeformableBiomechanicalModels REQUIRED)
+add_executable(DownstreamClient DownstreamClient.cxx)
+target_link_libraries(DownstreamClient PRIVATE DeformableBiomechanicalModels::DeformableBiomechanicalModels)

@@ -1,0 +1,21 @@
+# Installs the module's build tree into a scratch prefix, then configures, builds and runs the client
+# project against that prefix only, as a downstream user would.
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/install")
+execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}" RESULT_VARIABLE rv)
+if(NOT rv EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed: ${rv}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S "${CLIENT_SOURCE_DIR}" -B "${WORK_DIR}/build"
+                        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE rv)
+if(NOT rv EQUAL 0)
+  message(FATAL_ERROR "configuring the downstream client failed: ${rv}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build "${WORK_DIR}/build" RESULT_VARIABLE rv)
+if(NOT rv EQUAL 0)
+  message(FATAL_ERROR "building the downstream client failed: ${rv}")
+endif()
+execute_process(COMMAND "${WORK_DIR}/build/DownstreamClient" "${WORK_DIR}/cube.vtu" RESULT_VARIABLE rv)
+if(NOT rv EQUAL 0)
+  message(FATAL_ERROR "the downstream client failed: ${rv}")
+endif()

@@ -1,0 +1,363 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "dbmTestHelpers.h"
+#include "itkBiomechanicalModelFileReader.h"
+#include "itkBiomechanicalModelFileWriter.h"
+#include "itkBiomechanicalModelSeriesWriter.h"
+#include "itkMeshFileReader.h"
+#include "itkMeshFileWriter.h"
+#include "itkTetrahedralMeshTopology.h"
+#include "itkVTKUnstructuredGridMeshIO.h"
+#include "itkVTKUnstructuredGridMeshIOFactory.h"
+
+#include <gtest/gtest.h>
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace
+{
+using dbm_test::ExceptionText;
+using dbm_test::ModelType;
+using dbm_test::PointType;
+
+// A cube of 6 tetrahedra with random (non-decimal) coordinates perturbation and every kind of array.
+ModelType::Pointer
+MakeAttributedModel()
+{
+  auto                                   model = dbm_test::MakeCube(10.0 / 3.0, 0.1);
+  std::mt19937                           rng(42);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (unsigned int i = 0; i < model->GetNumberOfPoints(); ++i)
+  {
+    PointType p = model->GetPoint(i);
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      p[d] += u(rng);
+    }
+    model->SetPoint(i, p);
+  }
+  model->InitializeStandardAttributes();
+  for (unsigned int c = 0; c < 6; ++c)
+  {
+    model->SetRegionLabel(c, static_cast<int>(c % 17) + 1);
+    model->SetMaterialId(c, static_cast<int>(c % 2));
+    itk::Vector<double, 3> f;
+    f[0] = std::cos(0.3 * c);
+    f[1] = std::sin(0.3 * c);
+    f[2] = 0.0;
+    model->SetFibreDirection(c, f);
+  }
+  for (unsigned int v = 0; v < 8; ++v)
+  {
+    model->SetSurfaceTag(v, static_cast<int>(v));
+  }
+  auto & tensor = model->AddCellArray("GreenLagrangeStrain", 9, itk::ModelDataArray::ValueKind::Real);
+  for (double & x : tensor.Values)
+  {
+    x = u(rng) / 3.0;
+  }
+  auto & scalar = model->AddPointArray("Displacement", 3, itk::ModelDataArray::ValueKind::Real);
+  for (double & x : scalar.Values)
+  {
+    x = u(rng) * 1e-7;
+  }
+  model->AddCellArray("VoxelCount", 1, itk::ModelDataArray::ValueKind::Integer, 3000000000.0); // beyond int32
+  return model;
+}
+
+void
+WriteModel(const ModelType * model, const std::string & path)
+{
+  auto writer = itk::BiomechanicalModelFileWriter::New();
+  writer->SetInput(model);
+  writer->SetFileName(path);
+  writer->Write();
+}
+
+ModelType::Pointer
+ReadModel(const std::string & path)
+{
+  auto reader = itk::BiomechanicalModelFileReader::New();
+  reader->SetFileName(path);
+  reader->Update();
+  return reader->GetOutput();
+}
+
+void
+WriteText(const std::string & path, const std::string & text)
+{
+  std::ofstream out(path.c_str(), std::ios::binary);
+  out << text;
+}
+
+// A legacy ASCII unstructured grid: 4 points, the given cells section.
+std::string
+LegacyGrid(const std::string & points, const std::string & cells)
+{
+  return "# vtk DataFile Version 4.2\ntest\nASCII\nDATASET UNSTRUCTURED_GRID\n" + points + cells;
+}
+const std::string fourPoints = "POINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\n";
+} // namespace
+
+class BiomechanicalModelFileReaderRoundTrip : public ::testing::TestWithParam<const char *>
+{};
+
+TEST_P(BiomechanicalModelFileReaderRoundTrip, EveryAttributeIsBitExact)
+{
+  auto              model = MakeAttributedModel();
+  const std::string path = dbm_test::ScratchPath(std::string("roundtrip") + GetParam());
+  WriteModel(model, path);
+  auto back = ReadModel(path);
+  ASSERT_EQ(back->GetNumberOfPoints(), model->GetNumberOfPoints());
+  for (unsigned int i = 0; i < model->GetNumberOfPoints(); ++i)
+  {
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      EXPECT_EQ(back->GetPoint(i)[d], model->GetPoint(i)[d]); // bit-exact, not near
+    }
+  }
+  EXPECT_EQ(back->GetTetrahedra(), model->GetTetrahedra());
+  ASSERT_EQ(back->GetCellArrays().size(), model->GetCellArrays().size());
+  ASSERT_EQ(back->GetPointArrays().size(), model->GetPointArrays().size());
+  for (const auto & a : model->GetCellArrays())
+  {
+    EXPECT_EQ(back->GetCellArray(a.first), a.second) << a.first;
+  }
+  for (const auto & a : model->GetPointArrays())
+  {
+    EXPECT_EQ(back->GetPointArray(a.first), a.second) << a.first;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(XMLAndLegacy, BiomechanicalModelFileReaderRoundTrip, ::testing::Values(".vtu", ".vtk"));
+
+TEST(BiomechanicalModelFileWriter, VTKsOwnReaderSeesTheNamedArrays)
+{
+  auto              model = MakeAttributedModel();
+  const std::string path = dbm_test::ScratchPath("vtkreader.vtu");
+  WriteModel(model, path);
+  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  vtkUnstructuredGrid * grid = reader->GetOutput();
+  ASSERT_EQ(grid->GetNumberOfCells(), 6);
+  EXPECT_EQ(grid->GetCellType(0), 10); // VTK_TETRA
+  vtkDataArray * labels = grid->GetCellData()->GetArray("RegionLabel");
+  ASSERT_NE(labels, nullptr);
+  EXPECT_EQ(labels->GetComponent(5, 0), 6.0);
+  vtkDataArray * fibres = grid->GetCellData()->GetArray("FibreDirection");
+  ASSERT_NE(fibres, nullptr);
+  EXPECT_EQ(fibres->GetNumberOfComponents(), 3);
+  EXPECT_EQ(fibres->GetComponent(2, 1), std::sin(0.6));
+  ASSERT_NE(grid->GetCellData()->GetArray("MaterialId"), nullptr);
+  ASSERT_NE(grid->GetCellData()->GetArray("GreenLagrangeStrain"), nullptr);
+  EXPECT_EQ(grid->GetCellData()->GetArray("GreenLagrangeStrain")->GetNumberOfComponents(), 9);
+  ASSERT_NE(grid->GetPointData()->GetArray("SurfaceTag"), nullptr);
+  EXPECT_EQ(grid->GetPointData()->GetArray("SurfaceTag")->GetComponent(6, 0), 6.0);
+  ASSERT_NE(grid->GetPointData()->GetArray("Displacement"), nullptr);
+}
+
+TEST(BiomechanicalModelFileWriter, BadModelsAreRefusedBeforeWriting)
+{
+  auto model = dbm_test::MakeCube();
+  auto tets = model->GetTetrahedra();
+  std::swap(tets[2][0], tets[2][1]);
+  model->SetGeometry(itk::TetrahedralMeshTopology::GetPositions(model), tets);
+  const std::string path = dbm_test::ScratchPath("inverted.vtu");
+  itksys::SystemTools::RemoveFile(path);
+  const std::string text = ExceptionText([&] { WriteModel(model, path); });
+  EXPECT_NE(text.find("tetrahedron 2"), std::string::npos) << text;
+  EXPECT_NE(text.find("inverted"), std::string::npos) << text;
+  EXPECT_FALSE(itksys::SystemTools::FileExists(path));
+  EXPECT_NE(ExceptionText([&] { WriteModel(dbm_test::MakeCube(), dbm_test::ScratchPath("cube.obj")); }).find(".obj"),
+            std::string::npos);
+}
+
+TEST(BiomechanicalModelFileReader, BadFilesGiveClearErrors)
+{
+  // Inverted tetrahedron in a file.
+  const std::string inverted = dbm_test::ScratchPath("inverted.vtk");
+  WriteText(inverted, LegacyGrid(fourPoints, "CELLS 1 5\n4 0 2 1 3\nCELL_TYPES 1\n10\n"));
+  std::string text = ExceptionText([&] { ReadModel(inverted); });
+  EXPECT_NE(text.find("inverted"), std::string::npos) << text;
+  EXPECT_NE(text.find("inverted.vtk"), std::string::npos) << text;
+
+  // Zero-volume tetrahedron.
+  const std::string flat = dbm_test::ScratchPath("flat.vtk");
+  WriteText(flat, LegacyGrid("POINTS 4 double\n0 0 0 1 0 0 0 1 0 1 1 0\n", "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n"));
+  text = ExceptionText([&] { ReadModel(flat); });
+  EXPECT_NE(text.find("degenerate"), std::string::npos) << text;
+
+  // A cell that refers to a point the file does not have.
+  const std::string missing = dbm_test::ScratchPath("missingpoint.vtk");
+  WriteText(missing, LegacyGrid(fourPoints, "CELLS 1 5\n4 0 1 2 7\nCELL_TYPES 1\n10\n"));
+  text = ExceptionText([&] { ReadModel(missing); });
+  EXPECT_NE(text.find("point 7"), std::string::npos) << text;
+
+  // Fewer points than declared.
+  const std::string shortPoints = dbm_test::ScratchPath("shortpoints.vtk");
+  WriteText(shortPoints,
+            LegacyGrid("POINTS 4 double\n0 0 0 1 0 0 0 1 0\n", "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n"));
+  text = ExceptionText([&] { ReadModel(shortPoints); });
+  EXPECT_NE(text.find("cannot read"), std::string::npos) << text;
+
+  // A triangle where tetrahedra are expected.
+  const std::string triangle = dbm_test::ScratchPath("triangle.vtk");
+  WriteText(triangle, LegacyGrid(fourPoints, "CELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\n"));
+  text = ExceptionText([&] { ReadModel(triangle); });
+  EXPECT_NE(text.find("cell 0 is a triangle"), std::string::npos) << text;
+
+  // A truncated binary .vtu.
+  const std::string full = dbm_test::ScratchPath("full.vtu");
+  WriteModel(MakeAttributedModel(), full);
+  std::ifstream     in(full.c_str(), std::ios::binary);
+  std::string       bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string truncated = dbm_test::ScratchPath("truncated.vtu");
+  WriteText(truncated, bytes.substr(0, bytes.size() / 2));
+  text = ExceptionText([&] { ReadModel(truncated); });
+  EXPECT_NE(text.find("cannot read"), std::string::npos) << text;
+  EXPECT_NE(text.find("truncated.vtu"), std::string::npos) << text;
+
+  // A truncated legacy file (cells cut off).
+  const std::string truncatedLegacy = dbm_test::ScratchPath("truncated.vtk");
+  WriteText(truncatedLegacy, LegacyGrid(fourPoints, "CELLS 2 10\n4 0 1 2 3\n4 0"));
+  text = ExceptionText([&] { ReadModel(truncatedLegacy); });
+  EXPECT_NE(text.find("truncated.vtk"), std::string::npos) << text;
+
+  text = ExceptionText([&] { ReadModel(dbm_test::ScratchPath("does-not-exist.vtu")); });
+  EXPECT_NE(text.find("no such file"), std::string::npos) << text;
+}
+
+TEST(BiomechanicalModelSeriesWriter, WritesACollectionOfFrames)
+{
+  auto writer = itk::BiomechanicalModelSeriesWriter::New();
+  writer->SetFileName(dbm_test::ScratchPath("series.pvd"));
+  for (unsigned int f = 0; f < 3; ++f)
+  {
+    writer->AddFrame(dbm_test::MakeCube(1.0 + 0.1 * f), 0.25 * f);
+  }
+  ASSERT_EQ(writer->GetFrameFileNames().size(), 3u);
+  std::ifstream     in(dbm_test::ScratchPath("series.pvd").c_str());
+  const std::string pvd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(pvd.find("timestep=\"0.5\" part=\"0\" file=\"series_0002.vtu\""), std::string::npos) << pvd;
+  auto last = ReadModel(writer->GetFrameFileNames()[2]);
+  EXPECT_DOUBLE_EQ(last->GetPoint(7)[0], 1.2);
+  writer->SetFileName(dbm_test::ScratchPath("series.txt"));
+  EXPECT_NE(ExceptionText([&] { writer->AddFrame(dbm_test::MakeCube(), 1.0); }).find(".pvd"), std::string::npos);
+}
+
+// Plain ITK pipelines: itk::MeshFileReader/Writer through the registered factory.
+class VTKUnstructuredGridMeshIORoundTrip : public ::testing::TestWithParam<const char *>
+{};
+
+TEST_P(VTKUnstructuredGridMeshIORoundTrip, MeshFileWriterAndReaderKeepPointsCellsAndData)
+{
+  itk::VTKUnstructuredGridMeshIOFactory::RegisterOneFactory();
+  using MeshType = itk::Mesh<float, 3>;
+  auto                                   mesh = MeshType::New();
+  auto                                   cube = dbm_test::MakeCube(2.5);
+  std::mt19937                           rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (unsigned int i = 0; i < 8; ++i)
+  {
+    MeshType::PointType p;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      p[d] = cube->GetPoint(i)[d] + u(rng);
+    }
+    mesh->SetPoint(i, p);
+    mesh->SetPointData(i, static_cast<float>(u(rng)));
+  }
+  const auto tets = cube->GetTetrahedra();
+  for (unsigned int c = 0; c < tets.size(); ++c)
+  {
+    MeshType::CellAutoPointer cell;
+    auto *                    tet = new itk::TetrahedronCell<MeshType::CellType>;
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      tet->SetPointId(k, tets[c][k]);
+    }
+    cell.TakeOwnership(tet);
+    mesh->SetCell(c, cell);
+    mesh->SetCellData(c, 0.5f * c);
+  }
+  const std::string path = dbm_test::ScratchPath(std::string("itkmesh") + GetParam());
+  auto              writer = itk::MeshFileWriter<MeshType>::New();
+  writer->SetInput(mesh);
+  writer->SetFileName(path);
+  writer->Update();
+  EXPECT_STREQ(writer->GetModifiableMeshIO()->GetNameOfClass(), "VTKUnstructuredGridMeshIO");
+
+  auto reader = itk::MeshFileReader<MeshType>::New();
+  reader->SetFileName(path);
+  reader->Update();
+  EXPECT_STREQ(reader->GetModifiableMeshIO()->GetNameOfClass(), "VTKUnstructuredGridMeshIO");
+  MeshType * back = reader->GetOutput();
+  ASSERT_EQ(back->GetNumberOfPoints(), 8u);
+  ASSERT_EQ(back->GetNumberOfCells(), 6u);
+  for (unsigned int i = 0; i < 8; ++i)
+  {
+    EXPECT_EQ(back->GetPoint(i), mesh->GetPoint(i));
+    float a = 0, b = 0;
+    back->GetPointData(i, &a);
+    mesh->GetPointData(i, &b);
+    EXPECT_EQ(a, b);
+  }
+  for (unsigned int c = 0; c < 6; ++c)
+  {
+    MeshType::CellAutoPointer cell;
+    ASSERT_TRUE(back->GetCell(c, cell));
+    EXPECT_EQ(cell->GetType(), itk::CellGeometryEnum::TETRAHEDRON_CELL);
+    EXPECT_TRUE(std::equal(cell->PointIdsBegin(), cell->PointIdsEnd(), tets[c].begin()));
+    float d = -1;
+    back->GetCellData(c, &d);
+    EXPECT_EQ(d, 0.5f * c);
+  }
+  // The model reader sees the same file, with the arrays under their default names.
+  auto model = ReadModel(path);
+  EXPECT_TRUE(model->HasPointArray("PointData"));
+  EXPECT_TRUE(model->HasCellArray("CellData"));
+}
+
+INSTANTIATE_TEST_SUITE_P(XMLAndLegacy, VTKUnstructuredGridMeshIORoundTrip, ::testing::Values(".vtu", ".vtk"));
+
+TEST(VTKUnstructuredGridMeshIO, CanReadOnlyUnstructuredGrids)
+{
+  auto              io = itk::VTKUnstructuredGridMeshIO::New();
+  const std::string grid = dbm_test::ScratchPath("canread.vtk");
+  WriteText(grid, LegacyGrid(fourPoints, "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n"));
+  EXPECT_TRUE(io->CanReadFile(grid.c_str()));
+  const std::string poly = dbm_test::ScratchPath("polydata.vtk");
+  WriteText(poly, "# vtk DataFile Version 4.2\ntest\nASCII\nDATASET POLYDATA\n" + fourPoints);
+  EXPECT_FALSE(io->CanReadFile(poly.c_str()));
+  EXPECT_FALSE(io->CanReadFile(dbm_test::ScratchPath("none.vtu").c_str()));
+  EXPECT_TRUE(io->CanWriteFile("x.vtu"));
+  EXPECT_FALSE(io->CanWriteFile("x.stl"));
+  io->SetFileName(grid);
+  io->SetCellDataArrayName("NoSuchArray");
+  EXPECT_NE(ExceptionText([&] { io->ReadMeshInformation(); }).find("NoSuchArray"), std::string::npos);
+}
