@@ -1,6 +1,8 @@
 # One example program per stage, plus the end-to-end job the README runs.
 set(DBM_EXAMPLES
   ModelInfo
+  FillLabels
+  CardiacModelDemo
   )
 foreach(example ${DBM_EXAMPLES})
   add_executable(${example} ${example}.cxx)

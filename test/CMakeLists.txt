@@ -7,6 +7,7 @@ find_package(VTK 9 REQUIRED COMPONENTS IOXML IOLegacy CommonDataModel CommonCore
 set(DBM_GTESTS
   itkBiomechanicalModelGTest.cxx
   itkBiomechanicalModelIOGTest.cxx
+  itkVoronoiLabelFillGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.

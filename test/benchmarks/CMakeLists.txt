@@ -1,0 +1,10 @@
+# Google Benchmark programs, one per stage: bench_<stage>. Each runs the module's case BM_<Stage>_Module
+# side by side with its baselines BM_<Stage>_<Baseline> on the same arguments.
+# Run: build/test/benchmarks/bench_voronoi --benchmark_format=json
+find_package(benchmark REQUIRED)
+set(DBM_BENCHMARKS bench_voronoi)
+foreach(bench ${DBM_BENCHMARKS})
+  add_executable(${bench} ${bench}.cxx)
+  target_link_libraries(${bench} PRIVATE DeformableBiomechanicalModels ${ITK_LIBRARIES} benchmark::benchmark)
+  target_compile_options(${bench} PRIVATE ${DBM_WARNING_FLAGS})
+endforeach()
