@@ -31,6 +31,13 @@
 
 namespace itk
 {
+// Out-of-class definitions: C++14 needs them where the constants are bound to references (std::min, vector).
+template <typename TLabelImage, typename TMaskImage>
+constexpr
+  typename VoronoiLabelFill<TLabelImage, TMaskImage>::FeatureType VoronoiLabelFill<TLabelImage, TMaskImage>::NoFeature;
+template <typename TLabelImage, typename TMaskImage>
+constexpr SizeValueType VoronoiLabelFill<TLabelImage, TMaskImage>::BlockSize;
+
 template <typename TLabelImage, typename TMaskImage>
 VoronoiLabelFill<TLabelImage, TMaskImage>::VoronoiLabelFill()
 {
