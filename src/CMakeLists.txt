@@ -3,6 +3,7 @@
 set(DeformableBiomechanicalModels_SRCS
   itkBiomechanicalModel.cxx
   itkTetrahedralMeshTopology.cxx
+  itkLeftVentricleModelSource.cxx
   itkVTKUnstructuredGridConversion.cxx
   itkBiomechanicalModelFileReader.cxx
   itkBiomechanicalModelFileWriter.cxx

@@ -8,6 +8,7 @@ set(DBM_GTESTS
   itkBiomechanicalModelGTest.cxx
   itkBiomechanicalModelIOGTest.cxx
   itkVoronoiLabelFillGTest.cxx
+  itkLeftVentricleModelSourceGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.
