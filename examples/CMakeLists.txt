@@ -3,6 +3,7 @@ set(DBM_EXAMPLES
   ModelInfo
   FillLabels
   CardiacModelDemo
+  GeneratePhantom
   )
 foreach(example ${DBM_EXAMPLES})
   add_executable(${example} ${example}.cxx)

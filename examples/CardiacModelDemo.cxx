@@ -16,25 +16,28 @@
  *
  *=========================================================================*/
 // CardiacModelDemo: the README's main job, on built-in data only. It grows as the stages land; today it
-//  1. builds a block model of tetrahedra (a 4 x 4 x 2 grid of cubes, 6 tetrahedra each), with a region
-//     label per tetrahedron, and writes it as a .vtu that ParaView opens with its arrays named;
-//  2. makes a sparse label image (one labelled voxel per region, 64^3 at 1.5 x 1.5 x 4 mm) and fills it
-//     with the exact Voronoi fill of section 4.1.1, writing the dense label image and its distance map;
-//  3. prints what it computed and checks it against the exact values it knows (model volume, label count).
+//  1. builds the generic left-ventricle model (section 2) and writes it as model.vtu (ParaView shows its AHA
+//     segments, fibres and surface tags by name), checking its volumes against the analytic ones;
+//  2. renders the beating phantom as a bright-blood cine MR (bFFE grid, Rician noise) at end-diastole and
+//     end-systole (ed.nii.gz, es.nii.gz) and prints its exact volumes and ejection fraction;
+//  3. samples the phantom's tissue labels sparsely (one voxel in 36 per slice), fills them back with the exact
+//     Voronoi fill of section 4.1.1 and reports how many voxels get their true label.
 
 #include "itkBiomechanicalModelFileWriter.h"
+#include "itkCardiacPhantomImageSource.h"
+#include "itkLeftVentricleModelSource.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
 #include "itkVoronoiLabelFill.h"
 
 #include "itkImageFileWriter.h"
-#include "itkMetaImageIOFactory.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkNiftiImageIOFactory.h"
 #include "itksys/SystemTools.hxx"
 
 #include <cmath>
 #include <cstring>
 #include <iostream>
-#include <map>
 
 int
 main(int argc, char * argv[])
@@ -45,8 +48,9 @@ main(int argc, char * argv[])
     if (std::strcmp(argv[i], "--help") == 0)
     {
       std::cout << "Usage: " << argv[0] << " [--output-dir DIR]\n"
-                << "  Runs the module's stages on built-in data and writes model.vtu, labels.mha,\n"
-                << "  filled-labels.mha and distance.mha to DIR (default demo-output).\n";
+                << "  Runs the module's stages on built-in data (generic model, phantom) and writes model.vtu,\n"
+                << "  ed.nii.gz, es.nii.gz, sparse-labels.nii.gz and filled-labels.nii.gz to DIR (default\n"
+                << "  demo-output). Exits non-zero if a result disagrees with the known exact value.\n";
       return 0;
     }
     if (std::strcmp(argv[i], "--output-dir") == 0 && i + 1 < argc)
@@ -59,52 +63,18 @@ main(int argc, char * argv[])
       return 1;
     }
   }
-  itk::MetaImageIOFactory::RegisterOneFactory();
+  itk::NiftiImageIOFactory::RegisterOneFactory();
   itksys::SystemTools::MakeDirectory(outputDirectory);
+  bool ok = true;
   try
   {
-    // 1. Block model: cubes of 12 mm, Kuhn-split into 6 positively oriented tetrahedra.
-    const unsigned int                                            nx = 4, ny = 4, nz = 2;
-    const double                                                  h = 12.0;
-    std::vector<itk::BiomechanicalModel::PointType>               points;
-    std::vector<itk::BiomechanicalModel::TetrahedronConnectivity> tets;
-    const auto id = [&](unsigned int i, unsigned int j, unsigned int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-    for (unsigned int k = 0; k <= nz; ++k)
-      for (unsigned int j = 0; j <= ny; ++j)
-        for (unsigned int i = 0; i <= nx; ++i)
-        {
-          itk::BiomechanicalModel::PointType p;
-          p[0] = 20.0 + h * i;
-          p[1] = 20.0 + h * j;
-          p[2] = 40.0 + h * k;
-          points.push_back(p);
-        }
-    const unsigned int kuhn[6][4] = { { 0, 1, 3, 7 }, { 0, 3, 2, 7 }, { 0, 2, 6, 7 },
-                                      { 0, 6, 4, 7 }, { 0, 4, 5, 7 }, { 0, 5, 1, 7 } };
-    for (unsigned int k = 0; k < nz; ++k)
-      for (unsigned int j = 0; j < ny; ++j)
-        for (unsigned int i = 0; i < nx; ++i)
-        {
-          itk::IdentifierType corner[8];
-          for (unsigned int c = 0; c < 8; ++c)
-          {
-            corner[c] = id(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
-          }
-          for (const auto & t : kuhn)
-          {
-            tets.push_back({ corner[t[0]], corner[t[1]], corner[t[2]], corner[t[3]] });
-          }
-        }
-    auto model = itk::BiomechanicalModel::New();
-    model->SetGeometry(points, tets);
-    model->InitializeStandardAttributes();
-    for (itk::IdentifierType c = 0; c < tets.size(); ++c)
-    {
-      model->SetRegionLabel(c, static_cast<int>(c / 6 % 17) + 1); // one label per cube, 1..17
-    }
-    const itk::TetrahedralMeshTopology topology(model);
-    double                             volume = 0.0;
-    for (const auto & t : tets)
+    // 1. The generic model.
+    auto modelSource = itk::LeftVentricleModelSource::New();
+    modelSource->Update();
+    const itk::BiomechanicalModel * model = modelSource->GetOutput();
+    const auto                      points = itk::TetrahedralMeshTopology::GetPositions(model);
+    double                          volume = 0.0;
+    for (const auto & t : model->GetTetrahedra())
     {
       volume += itk::TetrahedronGeometry::SignedVolume(points[t[0]], points[t[1]], points[t[2]], points[t[3]]);
     }
@@ -112,67 +82,79 @@ main(int argc, char * argv[])
     modelWriter->SetInput(model);
     modelWriter->SetFileName(outputDirectory + "/model.vtu");
     modelWriter->Write();
-    const double exactVolume = nx * ny * nz * h * h * h;
-    std::cout << "model: " << points.size() << " vertices, " << tets.size() << " tetrahedra, "
-              << topology.GetBoundaryTriangles().size() << " boundary triangles, volume " << volume << " mm^3 (exact "
-              << exactVolume << ")\n";
+    const double wallError = volume / modelSource->GetAnalyticMyocardiumVolume() - 1.0;
+    std::cout << "generic model: " << model->GetNumberOfPoints() << " vertices, " << model->GetNumberOfCells()
+              << " tetrahedra, myocardium " << volume / 1000 << " mL (analytic "
+              << modelSource->GetAnalyticMyocardiumVolume() / 1000 << " mL, error " << 100 * wallError << " %)\n";
+    ok = ok && std::abs(wallError) < 0.02;
 
-    // 2. Sparse labels -> exact Voronoi fill.
-    using LabelImageType = itk::Image<unsigned char, 3>;
-    auto labels = LabelImageType::New();
-    labels->SetRegions(itk::Size<3>{ { 64, 64, 64 } });
-    LabelImageType::SpacingType spacing;
-    spacing[0] = 1.5;
-    spacing[1] = 1.5;
-    spacing[2] = 4.0;
-    labels->SetSpacing(spacing);
-    labels->Allocate(true);
-    for (unsigned int r = 0; r < 17; ++r)
+    // 2. The phantom as bright-blood cine MR at ED and ES.
+    using FrameType = itk::Image<float, 3>;
+    using SourceType = itk::CardiacPhantomImageSource<FrameType>;
+    auto source = SourceType::New();
+    source->SetNoise(SourceType::NoiseType::Rician);
+    source->SetSignalToNoiseRatio(20.0);
+    source->SetShadingAmplitude(0.3);
+    const itk::CardiacPhantom * phantom = source->GetModifiablePhantom();
+    for (const double phase : { 0.0, phantom->GetEndSystolicPhase() })
     {
-      // Seeds on a spiral through the volume.
-      const double                    a = 2.0 * 3.14159265358979 * r / 17.0;
-      const LabelImageType::IndexType idx = { { static_cast<long>(32 + 24 * std::cos(a)),
-                                                static_cast<long>(32 + 24 * std::sin(a)),
-                                                static_cast<long>(4 + 3 * r) } };
-      labels->SetPixel(idx, static_cast<unsigned char>(r + 1));
+      source->SetPhase(phase);
+      auto writer = itk::ImageFileWriter<FrameType>::New();
+      writer->SetInput(source->GetOutput());
+      writer->SetFileName(outputDirectory + (phase == 0.0 ? "/ed.nii.gz" : "/es.nii.gz"));
+      writer->Update();
+    }
+    std::cout << "phantom (bFFE 256x256x18, 1.3 x 1.3 x 6 mm, oblique): EDV " << phantom->GetCavityVolume(0.0) / 1000
+              << " mL, ESV " << phantom->GetCavityVolume(phantom->GetEndSystolicPhase()) / 1000 << " mL, EF "
+              << phantom->GetTrueEjectionFraction() << " (exact)\n";
+
+    // 3. Sparse labels -> exact Voronoi fill, compared with the true label image.
+    using LabelImageType = itk::Image<unsigned char, 3>;
+    using LabelSourceType = itk::CardiacPhantomImageSource<LabelImageType>;
+    auto labels = LabelSourceType::New();
+    labels->SetModality(LabelSourceType::ModalityType::TissueLabels);
+    labels->Update();
+    auto sparse = LabelImageType::New();
+    sparse->CopyInformation(labels->GetOutput());
+    sparse->SetRegions(labels->GetOutput()->GetLargestPossibleRegion());
+    sparse->Allocate(true);
+    itk::ImageRegionConstIteratorWithIndex<LabelImageType> it(labels->GetOutput(),
+                                                              labels->GetOutput()->GetLargestPossibleRegion());
+    for (; !it.IsAtEnd(); ++it)
+    {
+      // Background is label 0 for the fill: shift the tissues by one so every class is a seed.
+      if (it.GetIndex()[0] % 6 == 0 && it.GetIndex()[1] % 6 == 0)
+      {
+        sparse->SetPixel(it.GetIndex(), static_cast<unsigned char>(it.Get() + 1));
+      }
     }
     auto fill = itk::VoronoiLabelFill<LabelImageType>::New();
-    fill->SetInput(labels);
+    fill->SetInput(sparse);
     fill->Update();
-    std::map<int, unsigned long> counts;
-    const LabelImageType *       filled = fill->GetOutput();
-    for (itk::SizeValueType i = 0; i < filled->GetLargestPossibleRegion().GetNumberOfPixels(); ++i)
+    itk::SizeValueType agree = 0, total = 0;
+    for (it.GoToBegin(); !it.IsAtEnd(); ++it, ++total)
     {
-      ++counts[filled->GetBufferPointer()[i]];
-    }
-    float maximum = 0.0f;
-    for (itk::SizeValueType i = 0; i < filled->GetLargestPossibleRegion().GetNumberOfPixels(); ++i)
-    {
-      maximum = std::max(maximum, fill->GetDistanceMap()->GetBufferPointer()[i]);
+      agree += fill->GetOutput()->GetPixel(it.GetIndex()) == it.Get() + 1;
     }
     auto labelWriter = itk::ImageFileWriter<LabelImageType>::New();
-    labelWriter->SetInput(labels);
-    labelWriter->SetFileName(outputDirectory + "/labels.mha");
+    labelWriter->SetInput(sparse);
+    labelWriter->SetFileName(outputDirectory + "/sparse-labels.nii.gz");
     labelWriter->Update();
-    labelWriter->SetInput(filled);
-    labelWriter->SetFileName(outputDirectory + "/filled-labels.mha");
+    labelWriter->SetInput(fill->GetOutput());
+    labelWriter->SetFileName(outputDirectory + "/filled-labels.nii.gz");
     labelWriter->Update();
-    auto distanceWriter = itk::ImageFileWriter<itk::VoronoiLabelFill<LabelImageType>::DistanceImageType>::New();
-    distanceWriter->SetInput(fill->GetDistanceMap());
-    distanceWriter->SetFileName(outputDirectory + "/distance.mha");
-    distanceWriter->Update();
-    std::cout << "voronoi fill: " << counts.size() << " labels over "
-              << filled->GetLargestPossibleRegion().GetNumberOfPixels()
-              << " voxels, no background left: " << (counts.count(0) == 0 ? "yes" : "no") << ", farthest voxel "
-              << maximum << " mm from its seed\n";
-    std::cout << "written: " << outputDirectory << "/{model.vtu,labels.mha,filled-labels.mha,distance.mha}\n";
-    const bool ok = std::abs(volume - exactVolume) < 1e-9 * exactVolume && counts.size() == 17 && counts.count(0) == 0;
-    std::cout << (ok ? "demo: all checks passed" : "demo: a check FAILED") << std::endl;
-    return ok ? 0 : 1;
+    const double fraction = static_cast<double>(agree) / total;
+    std::cout << "voronoi fill of 1-in-36 sparse tissue labels: " << 100 * fraction << " % of " << total
+              << " voxels get their true tissue\n";
+    ok = ok && fraction > 0.9;
+    std::cout << "written: " << outputDirectory
+              << "/{model.vtu,ed.nii.gz,es.nii.gz,sparse-labels.nii.gz,filled-labels.nii.gz}\n";
   }
   catch (const itk::ExceptionObject & e)
   {
     std::cerr << "error: " << e.GetDescription() << std::endl;
     return 1;
   }
+  std::cout << (ok ? "demo: all checks passed" : "demo: a check FAILED") << std::endl;
+  return ok ? 0 : 1;
 }

@@ -4,6 +4,7 @@ set(DeformableBiomechanicalModels_SRCS
   itkBiomechanicalModel.cxx
   itkTetrahedralMeshTopology.cxx
   itkLeftVentricleModelSource.cxx
+  itkCardiacPhantom.cxx
   itkVTKUnstructuredGridConversion.cxx
   itkBiomechanicalModelFileReader.cxx
   itkBiomechanicalModelFileWriter.cxx

@@ -9,6 +9,7 @@ set(DBM_GTESTS
   itkBiomechanicalModelIOGTest.cxx
   itkVoronoiLabelFillGTest.cxx
   itkLeftVentricleModelSourceGTest.cxx
+  itkCardiacPhantomGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.
