@@ -10,6 +10,7 @@ set(DBM_GTESTS
   itkVoronoiLabelFillGTest.cxx
   itkLeftVentricleModelSourceGTest.cxx
   itkCardiacPhantomGTest.cxx
+  itkMeshToImageRasterizerGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.

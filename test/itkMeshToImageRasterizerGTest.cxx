@@ -1,0 +1,537 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "dbmTestHelpers.h"
+#include "itkLeftVentricleModelSource.h"
+#include "itkMeshToImageRasterizer.h"
+#include "itkTetrahedralMeshTopology.h"
+#include "itkTetrahedronGeometry.h"
+
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkStreamingImageFilter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+namespace
+{
+using ModelType = itk::BiomechanicalModel;
+using IdImageType = itk::Image<int, 3>;
+using RasterizerType = itk::MeshToImageRasterizer<IdImageType>;
+using itk::TetrahedronGeometry;
+using itk::SizeValueType;
+
+// n^3 grid-aligned cubes of edge h (in mm) from the origin, each split into 6 (Kuhn) or 5 tetrahedra.
+ModelType::Pointer
+CubeBlock(unsigned int n, double h, bool fiveTets, double shift = 0.0)
+{
+  std::vector<ModelType::PointType>               points;
+  std::vector<ModelType::TetrahedronConnectivity> tets;
+  const auto id = [n](unsigned int i, unsigned int j, unsigned int k) { return (k * (n + 1) + j) * (n + 1) + i; };
+  for (unsigned int k = 0; k <= n; ++k)
+    for (unsigned int j = 0; j <= n; ++j)
+      for (unsigned int i = 0; i <= n; ++i)
+      {
+        ModelType::PointType p;
+        p[0] = shift + h * i;
+        p[1] = shift + h * j;
+        p[2] = shift + h * k;
+        points.push_back(p);
+      }
+  static constexpr unsigned int kuhn[6][4] = { { 0, 1, 3, 7 }, { 0, 3, 2, 7 }, { 0, 2, 6, 7 },
+                                               { 0, 6, 4, 7 }, { 0, 4, 5, 7 }, { 0, 5, 1, 7 } };
+  // Five tetrahedra: four corners and the central one; alternate the two mirror images for conformity.
+  static constexpr unsigned int fiveA[5][4] = {
+    { 0, 1, 2, 4 }, { 1, 3, 2, 7 }, { 1, 4, 5, 7 }, { 2, 6, 4, 7 }, { 1, 2, 4, 7 }
+  };
+  static constexpr unsigned int fiveB[5][4] = {
+    { 1, 0, 3, 5 }, { 0, 2, 3, 6 }, { 0, 4, 5, 6 }, { 3, 7, 5, 6 }, { 0, 3, 5, 6 }
+  };
+  for (unsigned int k = 0; k < n; ++k)
+    for (unsigned int j = 0; j < n; ++j)
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        itk::IdentifierType c[8];
+        for (unsigned int v = 0; v < 8; ++v)
+        {
+          c[v] = id(i + (v & 1), j + ((v >> 1) & 1), k + ((v >> 2) & 1));
+        }
+        const bool   parity = (i + j + k) % 2 == 0;
+        const auto * table = fiveTets ? (parity ? fiveA : fiveB) : kuhn;
+        for (unsigned int t = 0; t < (fiveTets ? 5u : 6u); ++t)
+        {
+          ModelType::TetrahedronConnectivity tet{ c[table[t][0]], c[table[t][1]], c[table[t][2]], c[table[t][3]] };
+          if (TetrahedronGeometry::SignedVolume(points[tet[0]], points[tet[1]], points[tet[2]], points[tet[3]]) < 0)
+          {
+            std::swap(tet[1], tet[2]);
+          }
+          tets.push_back(tet);
+        }
+      }
+  auto model = ModelType::New();
+  model->SetGeometry(points, tets);
+  model->InitializeStandardAttributes();
+  return model;
+}
+
+IdImageType::Pointer
+Rasterize(const ModelType * model, const itk::ImageBase<3> * reference)
+{
+  auto rasterizer = RasterizerType::New();
+  rasterizer->SetInput(model);
+  rasterizer->SetReferenceImage(reference);
+  rasterizer->Update();
+  return rasterizer->GetOutput();
+}
+
+IdImageType::Pointer
+Grid(const itk::Size<3> & size, const itk::Vector<double, 3> & spacing, const itk::Point<double, 3> & origin,
+     const IdImageType::DirectionType & direction)
+{
+  auto image = IdImageType::New();
+  image->SetRegions(size);
+  IdImageType::SpacingType s;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    s[d] = spacing[d];
+  }
+  image->SetSpacing(s);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  return image;
+}
+
+IdImageType::DirectionType
+Oblique()
+{
+  // Rotation of 30 deg about (1, 2, 3)/|.|.
+  itk::Vector<double, 3> a;
+  a[0] = 1;
+  a[1] = 2;
+  a[2] = 3;
+  a.Normalize();
+  const double               c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+  IdImageType::DirectionType r;
+  for (unsigned int i = 0; i < 3; ++i)
+    for (unsigned int j = 0; j < 3; ++j)
+      r(i, j) = (i == j ? c : 0.0) + (1 - c) * a[i] * a[j];
+  r(0, 1) -= s * a[2];
+  r(0, 2) += s * a[1];
+  r(1, 0) += s * a[2];
+  r(1, 2) -= s * a[0];
+  r(2, 0) -= s * a[1];
+  r(2, 1) += s * a[0];
+  return r;
+}
+
+// Brute force, independent of the scanline: barycentric coordinates of every voxel centre in every
+// tetrahedron whose box contains it (tetrahedra binned on a coarse grid). Returns, per voxel, the containing
+// tetrahedron when the centre is clearly inside one (all coordinates > tol), -1 when clearly outside all,
+// and -2 when it is within tol of some tetrahedron's face (a tie, decided by the rule, not checked here).
+// The rasterizer snaps vertices to 1/65536 voxel, which moves barycentric coordinates by up to about 1e-5 in
+// thin tetrahedra: centres closer than tol = 1e-4 to a face count as ties.
+std::vector<int>
+BruteForce(const ModelType * model, const IdImageType * grid, double tol)
+{
+  const auto p = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto tets = model->GetTetrahedra();
+  const auto region = grid->GetLargestPossibleRegion();
+  // Index-space boxes of the tetrahedra, binned by 8^3-voxel blocks.
+  std::map<std::array<long, 3>, std::vector<unsigned int>> bins;
+  for (unsigned int c = 0; c < tets.size(); ++c)
+  {
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    for (const auto v : tets[c])
+    {
+      const auto ci = grid->TransformPhysicalPointToContinuousIndex<double>(p[v]);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        lo[d] = std::min(lo[d], ci[d]);
+        hi[d] = std::max(hi[d], ci[d]);
+      }
+    }
+    for (long a = static_cast<long>(std::floor(lo[0] / 8)); a <= static_cast<long>(std::floor(hi[0] / 8)); ++a)
+      for (long b = static_cast<long>(std::floor(lo[1] / 8)); b <= static_cast<long>(std::floor(hi[1] / 8)); ++b)
+        for (long e = static_cast<long>(std::floor(lo[2] / 8)); e <= static_cast<long>(std::floor(hi[2] / 8)); ++e)
+          bins[{ a, b, e }].push_back(c);
+  }
+  std::vector<int>                                    result(region.GetNumberOfPixels(), -1);
+  itk::ImageRegionConstIteratorWithIndex<IdImageType> it(grid, region);
+  SizeValueType                                       i = 0;
+  for (; !it.IsAtEnd(); ++it, ++i)
+  {
+    const auto idx = it.GetIndex();
+    const auto found = bins.find({ static_cast<long>(std::floor(idx[0] / 8.0)),
+                                   static_cast<long>(std::floor(idx[1] / 8.0)),
+                                   static_cast<long>(std::floor(idx[2] / 8.0)) });
+    if (found == bins.end())
+    {
+      continue;
+    }
+    itk::Point<double, 3> x;
+    grid->TransformIndexToPhysicalPoint(idx, x);
+    for (const unsigned int c : found->second)
+    {
+      const auto l =
+        TetrahedronGeometry::BarycentricCoordinates(x, p[tets[c][0]], p[tets[c][1]], p[tets[c][2]], p[tets[c][3]]);
+      const double m = std::min({ l[0], l[1], l[2], l[3] });
+      if (m > tol && result[i] == -1)
+      {
+        result[i] = static_cast<int>(c);
+      }
+      else if (std::abs(m) <= tol)
+      {
+        result[i] = -2;
+        break;
+      }
+    }
+  }
+  return result;
+}
+
+void
+ExpectMatchesBruteForce(const ModelType * model, const IdImageType * grid, const char * what)
+{
+  auto         ids = Rasterize(model, grid);
+  const auto   truth = BruteForce(model, grid, 1e-4);
+  unsigned int inside = 0, ties = 0, wrong = 0;
+  const int *  out = ids->GetBufferPointer();
+  for (SizeValueType i = 0; i < truth.size(); ++i)
+  {
+    if (truth[i] == -2)
+    {
+      ++ties;
+      continue;
+    }
+    inside += truth[i] >= 0;
+    if (out[i] != truth[i])
+    {
+      ++wrong;
+      const auto idx = ids->ComputeIndex(i);
+      std::cout << "voxel " << idx << ": rasterizer " << out[i] << ", brute force " << truth[i] << std::endl;
+    }
+  }
+  EXPECT_EQ(wrong, 0u) << what;
+  EXPECT_GT(inside, 1000u) << what;
+  std::cout << what << ": " << inside << " voxel centres inside, " << ties << " within 1e-4 of a face" << std::endl;
+}
+
+// How many tetrahedra claim each voxel centre (through the shared scanline numerics, not the filter).
+std::vector<unsigned int>
+ClaimCounts(const ModelType * model, const IdImageType * grid)
+{
+  const auto                p = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                tets = model->GetTetrahedra();
+  const auto                region = grid->GetLargestPossibleRegion();
+  std::vector<unsigned int> counts(region.GetNumberOfPixels(), 0);
+  for (const auto & t : tets)
+  {
+    std::array<itk::TetrahedronRasterization::Coordinate, 4> v;
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      const auto ci = grid->TransformPhysicalPointToContinuousIndex<double>(p[t[k]]);
+      v[k] = { ci[0], ci[1], ci[2] };
+    }
+    itk::TetrahedronRasterization::ForEachVoxelCentre(
+      itk::TetrahedronRasterization::Prepare(v, t), region, [&](const itk::Index<3> & idx) {
+        ++counts[grid->ComputeOffset(idx)];
+      });
+  }
+  return counts;
+}
+} // namespace
+
+TEST(MeshToImageRasterizer, MatchesBruteForceOnTheGenericModel)
+{
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  itk::Point<double, 3> origin;
+  // bFFE-like: 256 x 256 x 18, 1.3 x 1.3 x 6 mm, axis-aligned around the model.
+  origin[0] = origin[1] = -0.5 * 255 * 1.3 + 0.37;
+  origin[2] = -70.0;
+  IdImageType::DirectionType identity;
+  identity.SetIdentity();
+  ExpectMatchesBruteForce(
+    source->GetOutput(),
+    Grid({ { 256, 256, 18 } }, itk::Vector<double, 3>(std::array<double, 3>{ 1.3, 1.3, 6.0 }.data()), origin, identity),
+    "256x256x18");
+  // Oblique and anisotropic.
+  origin.Fill(-40.0);
+  ExpectMatchesBruteForce(
+    source->GetOutput(),
+    Grid({ { 90, 80, 40 } }, itk::Vector<double, 3>(std::array<double, 3>{ 1.1, 0.9, 2.7 }.data()), origin, Oblique()),
+    "oblique 90x80x40");
+}
+
+TEST(MeshToImageRasterizer, WatertightWhereFacesPassThroughVoxelCentres)
+{
+  // Cubes of 4 voxels on a unit grid: their faces, edges and vertices hold many voxel centres. With the
+  // half-open rule every centre of [0, 4n) is claimed once and no other: exactly the volume in voxels.
+  for (const bool five : { false, true })
+  {
+    const unsigned int    n = 3;
+    auto                  model = CubeBlock(n, 4.0, five);
+    itk::Point<double, 3> origin;
+    origin.Fill(-3.0);
+    IdImageType::DirectionType identity;
+    identity.SetIdentity();
+    auto         grid = Grid({ { 20, 20, 20 } }, itk::Vector<double, 3>(1.0), origin, identity);
+    const auto   counts = ClaimCounts(model, grid);
+    unsigned int claimed = 0, twice = 0, misplaced = 0;
+    itk::ImageRegionConstIteratorWithIndex<IdImageType> it(grid, grid->GetLargestPossibleRegion());
+    for (SizeValueType i = 0; !it.IsAtEnd(); ++it, ++i)
+    {
+      itk::Point<double, 3> x;
+      grid->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+      const bool expected = x[0] >= 0 && x[0] < 4.0 * n && x[1] >= 0 && x[1] < 4.0 * n && x[2] >= 0 && x[2] < 4.0 * n;
+      claimed += counts[i];
+      twice += counts[i] > 1;
+      misplaced += (counts[i] == 1) != expected;
+    }
+    EXPECT_EQ(twice, 0u) << (five ? "5" : "6") << " tets per cube";
+    EXPECT_EQ(misplaced, 0u) << (five ? "5" : "6") << " tets per cube";
+    EXPECT_EQ(claimed, 12u * 12u * 12u) << (five ? "5" : "6") << " tets per cube";
+  }
+}
+
+TEST(MeshToImageRasterizer, EveryCentreInsideTheGenericModelIsClaimedOnce)
+{
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  itk::Point<double, 3> origin;
+  origin.Fill(-45.0);
+  auto grid =
+    Grid({ { 64, 60, 70 } }, itk::Vector<double, 3>(std::array<double, 3>{ 1.4, 1.5, 1.3 }.data()), origin, Oblique());
+  const auto   counts = ClaimCounts(source->GetOutput(), grid);
+  const auto   truth = BruteForce(source->GetOutput(), grid, 1e-4);
+  unsigned int bad = 0;
+  for (SizeValueType i = 0; i < counts.size(); ++i)
+  {
+    bad += counts[i] > 1 || (truth[i] >= 0 && counts[i] != 1) || (truth[i] == -1 && counts[i] != 0);
+  }
+  EXPECT_EQ(bad, 0u);
+}
+
+TEST(MeshToImageRasterizer, StreamedOutputEqualsTheWhole)
+{
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  itk::Point<double, 3> origin;
+  origin.Fill(-45.0);
+  auto reference =
+    Grid({ { 60, 64, 50 } }, itk::Vector<double, 3>(std::array<double, 3>{ 1.5, 1.4, 2.0 }.data()), origin, Oblique());
+  auto whole = Rasterize(source->GetOutput(), reference);
+  for (unsigned int pieces : { 3u, 7u, 16u })
+  {
+    auto rasterizer = RasterizerType::New();
+    rasterizer->SetInput(source->GetOutput());
+    rasterizer->SetReferenceImage(reference);
+    auto streamer = itk::StreamingImageFilter<IdImageType, IdImageType>::New();
+    streamer->SetInput(rasterizer->GetOutput());
+    streamer->SetNumberOfStreamDivisions(pieces);
+    streamer->Update();
+    unsigned int differ = 0;
+    for (SizeValueType i = 0; i < reference->GetLargestPossibleRegion().GetNumberOfPixels(); ++i)
+    {
+      differ += whole->GetBufferPointer()[i] != streamer->GetOutput()->GetBufferPointer()[i];
+    }
+    EXPECT_EQ(differ, 0u) << pieces << " pieces";
+  }
+}
+
+TEST(MeshToImageRasterizer, CoverageIsTheExactIntersectionVolume)
+{
+  // Per tetrahedron inside an oblique grid: its voxel overlaps sum to its volume. Over a grid that holds the
+  // whole model: the coverage image sums to the model's volume, and no voxel exceeds 1.
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  const ModelType *     model = source->GetOutput();
+  itk::Point<double, 3> origin;
+  origin.Fill(-45.0);
+  auto grid =
+    Grid({ { 70, 70, 90 } }, itk::Vector<double, 3>(std::array<double, 3>{ 1.3, 1.4, 1.1 }.data()), origin, Oblique());
+  const auto   p = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto   tets = model->GetTetrahedra();
+  const double voxel = 1.3 * 1.4 * 1.1;
+  double       worst = 0.0;
+  unsigned int checked = 0;
+  for (unsigned int c = 0; c < tets.size(); c += 3)
+  {
+    std::array<itk::TetrahedronRasterization::Coordinate, 4> v;
+    bool                                                     inside = true;
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      const auto ci = grid->TransformPhysicalPointToContinuousIndex<double>(p[tets[c][k]]);
+      v[k] = { ci[0], ci[1], ci[2] };
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        inside = inside && ci[d] > -0.5 && ci[d] < grid->GetLargestPossibleRegion().GetSize(d) - 0.5;
+      }
+    }
+    if (!inside)
+    {
+      continue;
+    }
+    double sum = 0.0;
+    itk::TetrahedronRasterization::ForEachVoxelOverlap(itk::TetrahedronRasterization::Prepare(v, tets[c]),
+                                                       grid->GetLargestPossibleRegion(),
+                                                       [&](const itk::Index<3> &, double w) { sum += w; });
+    const double exact = TetrahedronGeometry::SignedVolume(p[tets[c][0]], p[tets[c][1]], p[tets[c][2]], p[tets[c][3]]);
+    worst = std::max(worst, std::abs(sum * voxel / exact - 1.0));
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_LT(worst, 1e-9);
+
+  origin[0] = origin[1] = -50.0;
+  origin[2] = -70.0;
+  IdImageType::DirectionType identity;
+  identity.SetIdentity();
+  auto covering = Grid({ { 80, 80, 80 } }, itk::Vector<double, 3>(1.3), origin, identity);
+  using CoverageType = itk::MeshToImageRasterizer<itk::Image<double, 3>>;
+  auto rasterizer = CoverageType::New();
+  rasterizer->SetInput(model);
+  rasterizer->SetReferenceImage(covering);
+  rasterizer->SetOutputMode(CoverageType::OutputModeType::Coverage);
+  rasterizer->Update();
+  double total = 0.0, maximum = 0.0;
+  for (SizeValueType i = 0; i < covering->GetLargestPossibleRegion().GetNumberOfPixels(); ++i)
+  {
+    total += rasterizer->GetOutput()->GetBufferPointer()[i];
+    maximum = std::max(maximum, rasterizer->GetOutput()->GetBufferPointer()[i]);
+  }
+  double volume = 0.0;
+  for (const auto & t : tets)
+  {
+    volume += TetrahedronGeometry::SignedVolume(p[t[0]], p[t[1]], p[t[2]], p[t[3]]);
+  }
+  EXPECT_NEAR(total * 1.3 * 1.3 * 1.3 / volume, 1.0, 1e-9);
+  EXPECT_LE(maximum, 1.0 + 1e-9);
+}
+
+TEST(MeshToImageRasterizer, CoverageOfAShiftedCubeIsAnalytic)
+{
+  // A 4 mm cube block from 0.25 on a 1 mm grid: voxel k spans [k - 1/2, k + 1/2], so along each axis the
+  // fractions are 0.25 (voxel 0), 1 (voxels 1..11), 0.75 (voxel 12); coverage is their product.
+  auto                  model = CubeBlock(3, 4.0, false, 0.25);
+  itk::Point<double, 3> origin;
+  origin.Fill(0.0);
+  IdImageType::DirectionType identity;
+  identity.SetIdentity();
+  using CoverageType = itk::MeshToImageRasterizer<itk::Image<double, 3>>;
+  auto rasterizer = CoverageType::New();
+  rasterizer->SetInput(model);
+  rasterizer->SetSize({ { 16, 16, 16 } });
+  rasterizer->SetOrigin(origin);
+  rasterizer->SetOutputMode(CoverageType::OutputModeType::Coverage);
+  rasterizer->Update();
+  const auto fraction = [](long k) { return k == 0 ? 0.25 : (k <= 11 ? 1.0 : (k == 12 ? 0.75 : 0.0)); };
+  double     worst = 0.0;
+  for (long z = 0; z < 16; ++z)
+    for (long y = 0; y < 16; ++y)
+      for (long x = 0; x < 16; ++x)
+      {
+        worst = std::max(
+          worst,
+          std::abs(rasterizer->GetOutput()->GetPixel({ { x, y, z } }) - fraction(x) * fraction(y) * fraction(z)));
+      }
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(MeshToImageRasterizer, PaintsCellValues)
+{
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  itk::Point<double, 3> origin;
+  origin.Fill(-45.0);
+  auto reference = Grid({ { 50, 50, 60 } }, itk::Vector<double, 3>(1.8), origin, Oblique());
+  auto ids = Rasterize(source->GetOutput(), reference);
+  auto painter = RasterizerType::New();
+  painter->SetInput(source->GetOutput());
+  painter->SetReferenceImage(reference);
+  painter->SetOutputMode(RasterizerType::OutputModeType::CellValue);
+  painter->SetCellArrayName("RegionLabel");
+  painter->SetOutsideValue(0);
+  painter->Update();
+  unsigned int wrong = 0, painted = 0;
+  for (SizeValueType i = 0; i < reference->GetLargestPossibleRegion().GetNumberOfPixels(); ++i)
+  {
+    const int id = ids->GetBufferPointer()[i];
+    const int expected = id < 0 ? 0 : source->GetOutput()->GetRegionLabel(id);
+    wrong += painter->GetOutput()->GetBufferPointer()[i] != expected;
+    painted += id >= 0;
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(painted, 1000u);
+  painter->SetCellArrayName("NoSuchArray");
+  EXPECT_NE(dbm_test::ExceptionText([&] { painter->Update(); }).find("NoSuchArray"), std::string::npos);
+}
+
+TEST(MeshToImageRasterizer, MeshOutsideTheGridAndBadInput)
+{
+  auto                  model = CubeBlock(2, 4.0, false);
+  itk::Point<double, 3> origin;
+  origin.Fill(100.0);
+  IdImageType::DirectionType identity;
+  identity.SetIdentity();
+  auto far = Grid({ { 8, 8, 8 } }, itk::Vector<double, 3>(1.0), origin, identity);
+  auto ids = Rasterize(model, far);
+  for (SizeValueType i = 0; i < 512; ++i)
+  {
+    ASSERT_EQ(ids->GetBufferPointer()[i], -1);
+  }
+  // Partly outside: the grid covers x in [4, 12): only centres of the mesh's part inside it are claimed.
+  origin.Fill(0.0);
+  origin[0] = 4.0;
+  auto         half = Grid({ { 8, 8, 8 } }, itk::Vector<double, 3>(1.0), origin, identity);
+  auto         partial = Rasterize(model, half);
+  unsigned int claimed = 0;
+  for (SizeValueType i = 0; i < 512; ++i)
+  {
+    claimed += partial->GetBufferPointer()[i] >= 0;
+  }
+  EXPECT_EQ(claimed, 4u * 8u * 8u);
+
+  auto inverted = CubeBlock(1, 4.0, false);
+  auto tets = inverted->GetTetrahedra();
+  std::swap(tets[3][1], tets[3][2]);
+  inverted->SetGeometry(itk::TetrahedralMeshTopology::GetPositions(inverted), tets);
+  auto rasterizer = RasterizerType::New();
+  rasterizer->SetInput(inverted);
+  rasterizer->SetReferenceImage(half);
+  std::string text = dbm_test::ExceptionText([&] { rasterizer->Update(); });
+  EXPECT_NE(text.find("tetrahedron 3"), std::string::npos) << text;
+  auto nan = CubeBlock(1, 4.0, false);
+  nan->SetPoint(2, itk::Point<double, 3>(std::nan("")));
+  rasterizer->SetInput(nan);
+  text = dbm_test::ExceptionText([&] { rasterizer->Update(); });
+  EXPECT_NE(text.find("non-finite"), std::string::npos) << text;
+  rasterizer->SetInput(ModelType::New());
+  text = dbm_test::ExceptionText([&] { rasterizer->Update(); });
+  EXPECT_NE(text.find("no cells"), std::string::npos) << text;
+  auto explicitGrid = RasterizerType::New();
+  explicitGrid->SetInput(model);
+  explicitGrid->SetSize({ { 4, 4, 4 } });
+  RasterizerType::SpacingType spacing;
+  spacing.Fill(1.0);
+  spacing[2] = 0.0;
+  explicitGrid->SetSpacing(spacing);
+  text = dbm_test::ExceptionText([&] { explicitGrid->Update(); });
+  EXPECT_NE(text.find("spacing along axis 2 is 0"), std::string::npos) << text;
+}
