@@ -4,6 +4,7 @@ set(DBM_EXAMPLES
   FillLabels
   CardiacModelDemo
   GeneratePhantom
+  RasterizeModel
   )
 foreach(example ${DBM_EXAMPLES})
   add_executable(${example} ${example}.cxx)

@@ -91,6 +91,12 @@ BiomechanicalModel::SetGeometry(const std::vector<PointType> &               poi
 void
 BiomechanicalModel::CheckTetrahedra() const
 {
+  (void)this->GetCheckedTetrahedra();
+}
+
+std::vector<BiomechanicalModel::TetrahedronConnectivity>
+BiomechanicalModel::GetCheckedTetrahedra() const
+{
   const SizeValueType numberOfPoints = this->GetNumberOfPoints();
   for (auto it = this->GetPoints()->Begin(); it != this->GetPoints()->End(); ++it)
   {
@@ -131,6 +137,7 @@ BiomechanicalModel::CheckTetrahedra() const
                                        << ", 6V/L^3 = " << relative);
     }
   }
+  return tets;
 }
 
 void

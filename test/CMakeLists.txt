@@ -11,6 +11,7 @@ set(DBM_GTESTS
   itkLeftVentricleModelSourceGTest.cxx
   itkCardiacPhantomGTest.cxx
   itkMeshToImageRasterizerGTest.cxx
+  itkImageToTetrahedronDataFilterGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.

@@ -151,6 +151,10 @@ public:
   void
   CheckTetrahedra() const;
 
+  /** CheckTetrahedra() and GetTetrahedra() in one pass over the cells. */
+  std::vector<TetrahedronConnectivity>
+  GetCheckedTetrahedra() const;
+
   /** Create the standard arrays (see the class comment) sized to the current points and cells, keeping
    * those that already exist. */
   void

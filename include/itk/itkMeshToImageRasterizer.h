@@ -138,7 +138,9 @@ private:
   unsigned int                                       m_CellArrayComponent{ 0 };
   PixelType                                          m_OutsideValue;
   std::vector<TetrahedronRasterization::Tetrahedron> m_Tetrahedra;
-  std::vector<std::array<double, 6>>                 m_Bounds; // index-space bounding boxes
+  std::vector<std::vector<IdentifierType>>           m_Planes; // per z index: the tetrahedra spanning it
+  std::vector<long long>                             m_FirstPlane;
+  long long                                          m_PlaneOffset{ 0 };
   std::vector<double>                                m_CellValues;
 };
 } // namespace itk

@@ -20,7 +20,8 @@
 
 #include "itkMeshToImageRasterizer.h"
 
-#include "itkImageRegionIterator.h"
+#include "itkImageScanlineIterator.h"
+#include "itkMultiThreaderBase.h"
 
 #include <cmath>
 #include <type_traits>
@@ -111,8 +112,7 @@ MeshToImageRasterizer<TOutputImage>::BeforeThreadedGenerateData()
   {
     itkExceptionMacro("the input model has no cells");
   }
-  model->CheckTetrahedra();
-  const auto tets = model->GetTetrahedra();
+  const auto tets = model->GetCheckedTetrahedra();
   m_CellValues.clear();
   if (m_OutputMode == OutputModeType::CellValue)
   {
@@ -133,23 +133,57 @@ MeshToImageRasterizer<TOutputImage>::BeforeThreadedGenerateData()
     }
   }
   const OutputImageType *                           output = this->GetOutput();
+  const auto                                        largest = output->GetLargestPossibleRegion();
   std::vector<TetrahedronRasterization::Coordinate> index(model->GetNumberOfPoints());
   for (auto it = model->GetPoints()->Begin(); it != model->GetPoints()->End(); ++it)
   {
     const auto c = output->template TransformPhysicalPointToContinuousIndex<double>(it.Value());
     index.at(it.Index()) = { c[0], c[1], c[2] };
   }
+  // Cull: only tetrahedra whose box holds a voxel centre of the grid (or, for coverage, meets a voxel) are
+  // prepared, in parallel, and filed under the z-planes they span, so that each output region visits only its
+  // own tetrahedra.
+  const bool                            coverage = m_OutputMode == OutputModeType::Coverage;
+  const double                          grow = coverage ? 0.5 : 1e-6;
+  std::vector<std::array<long long, 2>> planes(tets.size(), std::array<long long, 2>{ { 1, 0 } });
   m_Tetrahedra.resize(tets.size());
-  m_Bounds.resize(tets.size());
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  threader->ParallelizeArray(
+    0,
+    tets.size(),
+    [&](SizeValueType c) {
+      long long range[3][2];
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        double lo = index[tets[c][0]][d], hi = lo;
+        for (unsigned int k = 1; k < 4; ++k)
+        {
+          lo = std::min(lo, index[tets[c][k]][d]);
+          hi = std::max(hi, index[tets[c][k]][d]);
+        }
+        range[d][0] = std::max<long long>(static_cast<long long>(std::ceil(lo - grow)), largest.GetIndex(d));
+        range[d][1] = std::min<long long>(static_cast<long long>(std::floor(hi + grow)),
+                                          largest.GetIndex(d) + static_cast<long long>(largest.GetSize(d)) - 1);
+        if (range[d][0] > range[d][1])
+        {
+          return; // holds no centre of the grid (meets no voxel, for coverage)
+        }
+      }
+      planes[c] = { { range[2][0], range[2][1] } };
+      m_Tetrahedra[c] = TetrahedronRasterization::Prepare(
+        { index[tets[c][0]], index[tets[c][1]], index[tets[c][2]], index[tets[c][3]] }, tets[c]);
+    },
+    nullptr);
+  m_PlaneOffset = largest.GetIndex(2);
+  m_Planes.assign(largest.GetSize(2), std::vector<IdentifierType>());
+  m_FirstPlane.resize(tets.size());
   for (SizeValueType c = 0; c < tets.size(); ++c)
   {
-    m_Tetrahedra[c] = TetrahedronRasterization::Prepare(
-      { index[tets[c][0]], index[tets[c][1]], index[tets[c][2]], index[tets[c][3]] }, tets[c]);
-    const auto & v = m_Tetrahedra[c].Original; // snapping moves vertices by far less than the margins used
-    for (unsigned int d = 0; d < 3; ++d)
+    m_FirstPlane[c] = planes[c][0];
+    for (long long k = planes[c][0]; k <= planes[c][1]; ++k)
     {
-      m_Bounds[c][d] = std::min({ v[0][d], v[1][d], v[2][d], v[3][d] }) - 1e-3;
-      m_Bounds[c][d + 3] = std::max({ v[0][d], v[1][d], v[2][d], v[3][d] }) + 1e-3;
+      m_Planes[k - m_PlaneOffset].push_back(c);
     }
   }
 }
@@ -161,41 +195,41 @@ MeshToImageRasterizer<TOutputImage>::DynamicThreadedGenerateData(const OutputReg
   OutputImageType * output = this->GetOutput();
   const bool        coverage = m_OutputMode == OutputModeType::Coverage;
   {
-    ImageRegionIterator<OutputImageType> it(output, region);
-    const PixelType                      outside = coverage ? PixelType{} : m_OutsideValue;
-    for (; !it.IsAtEnd(); ++it)
+    ImageScanlineIterator<OutputImageType> it(output, region);
+    const PixelType                        outside = coverage ? PixelType{} : m_OutsideValue;
+    for (; !it.IsAtEnd(); it.NextLine())
     {
-      it.Set(outside);
+      for (; !it.IsAtEndOfLine(); ++it)
+      {
+        it.Set(outside);
+      }
     }
   }
-  // The tetrahedra whose bounding box (grown by half a voxel for coverage) meets this region.
-  const double margin = coverage ? 0.5 : 0.0;
-  for (SizeValueType c = 0; c < m_Tetrahedra.size(); ++c)
+  const long long zFirst = region.GetIndex(2);
+  const long long zLast = zFirst + static_cast<long long>(region.GetSize(2)) - 1;
+  for (long long k = zFirst; k <= zLast; ++k)
   {
-    bool overlaps = true;
-    for (unsigned int d = 0; d < 3 && overlaps; ++d)
+    for (const IdentifierType c : m_Planes[k - m_PlaneOffset])
     {
-      const double lo = static_cast<double>(region.GetIndex(d));
-      const double hi = lo + static_cast<double>(region.GetSize(d)) - 1.0;
-      overlaps = m_Bounds[c][d + 3] + margin >= lo && m_Bounds[c][d] - margin <= hi;
-    }
-    if (!overlaps)
-    {
-      continue;
-    }
-    if (coverage)
-    {
-      TetrahedronRasterization::ForEachVoxelOverlap(
-        m_Tetrahedra[c], region, [output](const Index<3> & idx, double volume) {
-          output->SetPixel(idx, static_cast<PixelType>(output->GetPixel(idx) + volume));
-        });
-    }
-    else
-    {
-      const PixelType value =
-        m_OutputMode == OutputModeType::CellValue ? static_cast<PixelType>(m_CellValues[c]) : static_cast<PixelType>(c);
-      TetrahedronRasterization::ForEachVoxelCentre(
-        m_Tetrahedra[c], region, [output, value](const Index<3> & idx) { output->SetPixel(idx, value); });
+      // Each tetrahedron once per region: at its first plane inside the region.
+      if (k != std::max<long long>(m_FirstPlane[c], zFirst))
+      {
+        continue;
+      }
+      if (coverage)
+      {
+        TetrahedronRasterization::ForEachVoxelOverlap(
+          m_Tetrahedra[c], region, [output](const Index<3> & idx, double volume) {
+            output->SetPixel(idx, static_cast<PixelType>(output->GetPixel(idx) + volume));
+          });
+      }
+      else
+      {
+        const PixelType value = m_OutputMode == OutputModeType::CellValue ? static_cast<PixelType>(m_CellValues[c])
+                                                                          : static_cast<PixelType>(c);
+        TetrahedronRasterization::ForEachVoxelCentre(
+          m_Tetrahedra[c], region, [output, value](const Index<3> & idx) { output->SetPixel(idx, value); });
+      }
     }
   }
 }

@@ -73,104 +73,122 @@ public:
         itkGenericExceptionMacro("continuous index " << c[d] << " along axis " << d
                                                      << " is not finite or beyond 2^24 voxels from the grid");
       }
-      q[d] = std::llround(c[d] * FixedScale);
+      q[d] = static_cast<long long>(std::floor(c[d] * FixedScale + 0.5)); // round half up, inline
     }
     return q;
   }
 
-  /** One tetrahedron prepared for rasterization: snapped vertices and its four face predicates. */
+  /** One tetrahedron prepared for rasterization: snapped vertices and its four face planes in double
+   * precision (the exact integer planes are derived on demand, for the rare centres within rounding of a
+   * face). */
   struct Tetrahedron
   {
     std::array<FixedCoordinate, 4> Fixed;
     std::array<Coordinate, 4>      Vertex;   // snapped, in voxels (exactly Fixed / FixedScale)
     std::array<Coordinate, 4>      Original; // as given: partial volumes need no snapping
-    // Face f (opposite vertex f): inward normal n and offset so that inside means n . x + offset > 0.
-    std::array<std::array<__int128, 3>, 4> ExactNormal;
-    std::array<__int128, 4>                ExactOffset;
-    std::array<Coordinate, 4>              Normal;
-    std::array<double, 4>                  Offset;
-    std::array<double, 4>                  Tolerance;
-    std::array<bool, 4>                    TieInside;
-    bool                                   Degenerate{ false };
+    std::array<IdentifierType, 4>  Ids{};
+    // Face f (opposite vertex f): inward normal n and offset, in voxel units: inside means n . x + offset > 0.
+    std::array<Coordinate, 4> Normal;
+    std::array<double, 4>     Offset;
+    std::array<double, 4>     Tolerance;
+    bool                      Degenerate{ false };
   };
 
-  /** Prepare a tetrahedron given its vertices' continuous indices and vertex ids (the ids make the face
+  /** The exact plane of face f, in fixed-point units, oriented towards the opposite vertex, from the face's
+   * vertices in increasing id order (so that the two tetrahedra of a face get exactly opposite planes).
+   * Returns false if the snapped tetrahedron is flat at that face. */
+  static bool
+  ExactFacePlane(const Tetrahedron & t, unsigned int f, __int128 normal[3], __int128 & offset)
+  {
+    std::array<unsigned int, 3> local;
+    unsigned int                n = 0;
+    for (unsigned int v = 0; v < 4; ++v)
+    {
+      if (v != f)
+      {
+        local[n++] = v;
+      }
+    }
+    std::sort(local.begin(), local.end(), [&t](unsigned int a, unsigned int b) { return t.Ids[a] < t.Ids[b]; });
+    const FixedCoordinate & a = t.Fixed[local[0]];
+    const FixedCoordinate & b = t.Fixed[local[1]];
+    const FixedCoordinate & c = t.Fixed[local[2]];
+    __int128                u[3], w[3];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      u[d] = static_cast<__int128>(b[d]) - a[d];
+      w[d] = static_cast<__int128>(c[d]) - a[d];
+    }
+    normal[0] = u[1] * w[2] - u[2] * w[1];
+    normal[1] = u[2] * w[0] - u[0] * w[2];
+    normal[2] = u[0] * w[1] - u[1] * w[0];
+    offset = -(normal[0] * a[0] + normal[1] * a[1] + normal[2] * a[2]);
+    const __int128 side = normal[0] * t.Fixed[f][0] + normal[1] * t.Fixed[f][1] + normal[2] * t.Fixed[f][2] + offset;
+    if (side < 0)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        normal[d] = -normal[d];
+      }
+      offset = -offset;
+    }
+    return side != 0;
+  }
+
+  /** Prepare a tetrahedron given its vertices' continuous indices and vertex ids (the ids make the exact face
    * predicates canonical, hence consistent between neighbours). */
   static Tetrahedron
   Prepare(const std::array<Coordinate, 4> & vertices, const std::array<IdentifierType, 4> & ids)
   {
     Tetrahedron t;
     t.Original = vertices;
+    t.Ids = ids;
+    double extent = 0.0; // largest |coordinate| of the vertices, in voxels
     for (unsigned int v = 0; v < 4; ++v)
     {
       t.Fixed[v] = SnapCoordinate(vertices[v]);
       for (unsigned int d = 0; d < 3; ++d)
       {
         t.Vertex[v][d] = static_cast<double>(t.Fixed[v][d]) / FixedScale;
-      }
-    }
-    double extent = 0.0; // largest |coordinate| of the vertices, in voxels
-    for (unsigned int v = 0; v < 4; ++v)
-    {
-      for (unsigned int d = 0; d < 3; ++d)
-      {
         extent = std::max(extent, std::abs(t.Vertex[v][d]));
       }
     }
     for (unsigned int f = 0; f < 4; ++f)
     {
-      // The face's vertices in increasing id order.
-      std::array<unsigned int, 3> local;
-      unsigned int                n = 0;
-      for (unsigned int v = 0; v < 4; ++v)
-      {
-        if (v != f)
-        {
-          local[n++] = v;
-        }
-      }
-      std::sort(local.begin(), local.end(), [&ids](unsigned int a, unsigned int b) { return ids[a] < ids[b]; });
-      const FixedCoordinate & a = t.Fixed[local[0]];
-      const FixedCoordinate & b = t.Fixed[local[1]];
-      const FixedCoordinate & c = t.Fixed[local[2]];
-      __int128                u[3], w[3], normal[3];
+      const Coordinate & a = t.Vertex[(f + 1) % 4];
+      const Coordinate & b = t.Vertex[(f + 2) % 4];
+      const Coordinate & c = t.Vertex[(f + 3) % 4];
+      const double       u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double       w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+      Coordinate         n = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0] };
+      double             offset = -(n[0] * a[0] + n[1] * a[1] + n[2] * a[2]);
+      const Coordinate & o = t.Vertex[f];
+      double             side = n[0] * o[0] + n[1] * o[1] + n[2] * o[2] + offset;
+      double             magnitude = 0.0;
       for (unsigned int d = 0; d < 3; ++d)
       {
-        u[d] = static_cast<__int128>(b[d]) - a[d];
-        w[d] = static_cast<__int128>(c[d]) - a[d];
+        magnitude += std::abs(n[d]) * (extent + 2.0);
       }
-      normal[0] = u[1] * w[2] - u[2] * w[1];
-      normal[1] = u[2] * w[0] - u[0] * w[2];
-      normal[2] = u[0] * w[1] - u[1] * w[0];
-      __int128 offset = -(normal[0] * a[0] + normal[1] * a[1] + normal[2] * a[2]);
-      // Orient towards the opposite vertex.
-      const __int128 side = normal[0] * t.Fixed[f][0] + normal[1] * t.Fixed[f][1] + normal[2] * t.Fixed[f][2] + offset;
-      if (side == 0)
+      // Rounding of n . x + offset for centres x within a voxel of the box: a few ulps of the largest term.
+      const double tolerance = 1e-12 * (magnitude + std::abs(offset));
+      if (std::abs(side) <= tolerance)
       {
-        t.Degenerate = true; // flat once snapped: it covers no volume and claims no centre
+        t.Degenerate = true; // flat once snapped (or within rounding of it): covers no centre
       }
-      const int sign = side < 0 ? -1 : 1;
-      double    magnitude = 0.0;
+      const double sign = side < 0.0 ? -1.0 : 1.0;
       for (unsigned int d = 0; d < 3; ++d)
       {
-        t.ExactNormal[f][d] = sign * normal[d];
-        t.Normal[f][d] = static_cast<double>(t.ExactNormal[f][d]);
-        magnitude += std::abs(t.Normal[f][d]) * FixedScale * (extent + 2.0);
+        t.Normal[f][d] = sign * n[d];
       }
-      t.ExactOffset[f] = sign * offset;
-      t.Offset[f] = static_cast<double>(t.ExactOffset[f]);
-      // Bound on the rounding error of the double evaluation n . (FixedScale p) + offset for centres p within
-      // a voxel of the tetrahedron's bounding box (a few ulps of the largest term, generously).
-      t.Tolerance[f] = 1e-13 * (magnitude + std::abs(t.Offset[f]));
-      // Tie: inside if the nudge (d, d^2, d^3) moves the point inwards, i.e. the first non-zero normal
-      // component is positive.
-      const __int128 * nn = t.ExactNormal[f].data();
-      t.TieInside[f] = nn[0] > 0 || (nn[0] == 0 && (nn[1] > 0 || (nn[1] == 0 && nn[2] > 0)));
+      t.Offset[f] = sign * offset;
+      t.Tolerance[f] = tolerance;
     }
     return t;
   }
 
-  /** Exact inside test of the voxel centre with integer index (i, j, k). */
+  /** Exact inside test of the voxel centre with integer index (i, j, k). On a face plane the centre is
+   * inside when the nudge (d, d^2, d^3) moves it inwards, i.e. the plane's first non-zero normal component
+   * is positive. */
   static bool
   ContainsExactly(const Tetrahedron & t, long long i, long long j, long long k)
   {
@@ -183,9 +201,14 @@ public:
                             static_cast<__int128>(k) * 65536 };
     for (unsigned int f = 0; f < 4; ++f)
     {
-      const __int128 s =
-        t.ExactNormal[f][0] * p[0] + t.ExactNormal[f][1] * p[1] + t.ExactNormal[f][2] * p[2] + t.ExactOffset[f];
-      if (s < 0 || (s == 0 && !t.TieInside[f]))
+      __int128 n[3], offset;
+      if (!ExactFacePlane(t, f, n, offset))
+      {
+        return false;
+      }
+      const __int128 s = n[0] * p[0] + n[1] * p[1] + n[2] * p[2] + offset;
+      const bool     tieInside = n[0] > 0 || (n[0] == 0 && (n[1] > 0 || (n[1] == 0 && n[2] > 0)));
+      if (s < 0 || (s == 0 && !tieInside))
       {
         return false;
       }
@@ -284,74 +307,50 @@ public:
       }
       const long long jFirst = std::max<long long>(static_cast<long long>(std::ceil(ylo - 1e-7)), first[1]);
       const long long jLast = std::min<long long>(static_cast<long long>(std::floor(yhi + 1e-7)), last[1]);
+      // Along each y-line the face planes are linear in x: value_f(x) = n_fx x + c_f, with c_f stepped
+      // incrementally from line to line. The x-span is where all four are >= 0: centres where every value
+      // exceeds its rounding tolerance are surely inside, those within tolerance of a face go to the exact test.
+      double c[4];
+      for (unsigned int f = 0; f < 4; ++f)
+      {
+        c[f] = t.Normal[f][1] * static_cast<double>(jFirst) + t.Normal[f][2] * z + t.Offset[f];
+      }
       for (long long j = jFirst; j <= jLast; ++j)
       {
-        // x-span of the convex polygon on the line y = j: over all pairs of its points,
-        // the intersections of their segments with the line.
-        const double y = static_cast<double>(j);
-        double       xlo = std::numeric_limits<double>::max(), xhi = -std::numeric_limits<double>::max();
-        for (unsigned int a = 0; a < n; ++a)
-        {
-          for (unsigned int b = a; b < n; ++b)
-          {
-            const double ya = polygon[a][1], yb = polygon[b][1];
-            if ((ya - y) * (yb - y) > 0.0)
-            {
-              continue;
-            }
-            double x;
-            if (ya == yb)
-            {
-              xlo = std::min({ xlo, polygon[a][0], polygon[b][0] });
-              xhi = std::max({ xhi, polygon[a][0], polygon[b][0] });
-              continue;
-            }
-            x = polygon[a][0] + (y - ya) / (yb - ya) * (polygon[b][0] - polygon[a][0]);
-            xlo = std::min(xlo, x);
-            xhi = std::max(xhi, x);
-          }
-        }
-        if (xlo > xhi)
-        {
-          // The line passes within rounding of the polygon's extreme point: the exact test decides near it.
-          unsigned int nearest = 0;
-          for (unsigned int v = 1; v < n; ++v)
-          {
-            if (std::abs(polygon[v][1] - y) < std::abs(polygon[nearest][1] - y))
-            {
-              nearest = v;
-            }
-          }
-          xlo = xhi = polygon[nearest][0];
-        }
-        // Candidates one voxel beyond the span on each side; the double predicate settles the clear cases
-        // and the exact one those within rounding of a face.
-        const long long iFirst = std::max<long long>(static_cast<long long>(std::ceil(xlo)) - 1, first[0]);
-        const long long iLast = std::min<long long>(static_cast<long long>(std::floor(xhi)) + 1, last[0]);
-        double          value[4], step[4];
+        double possibleLo = -std::numeric_limits<double>::max(), possibleHi = std::numeric_limits<double>::max();
+        double sureLo = possibleLo, sureHi = possibleHi;
+        bool   empty = false, sureLine = true;
         for (unsigned int f = 0; f < 4; ++f)
         {
-          value[f] = t.Normal[f][0] * FixedScale * static_cast<double>(iFirst) + t.Normal[f][1] * FixedScale * y +
-                     t.Normal[f][2] * FixedScale * z + t.Offset[f];
-          step[f] = t.Normal[f][0] * FixedScale;
+          const double nx = t.Normal[f][0];
+          const double tol = t.Tolerance[f];
+          if (nx > 0.0)
+          {
+            possibleLo = std::max(possibleLo, (-tol - c[f]) / nx);
+            sureLo = std::max(sureLo, (tol - c[f]) / nx);
+          }
+          else if (nx < 0.0)
+          {
+            possibleHi = std::min(possibleHi, (-tol - c[f]) / nx);
+            sureHi = std::min(sureHi, (tol - c[f]) / nx);
+          }
+          else
+          {
+            empty = empty || c[f] < -tol;
+            sureLine = sureLine && c[f] > tol;
+          }
+          c[f] += t.Normal[f][1];
         }
+        if (empty || possibleLo > possibleHi)
+        {
+          continue;
+        }
+        const long long iFirst = std::max<long long>(static_cast<long long>(std::ceil(possibleLo)), first[0]);
+        const long long iLast = std::min<long long>(static_cast<long long>(std::floor(possibleHi)), last[0]);
         for (long long i = iFirst; i <= iLast; ++i)
         {
-          bool inside = true, sure = true;
-          for (unsigned int f = 0; f < 4; ++f)
-          {
-            const double v = value[f] + step[f] * static_cast<double>(i - iFirst);
-            if (v < -t.Tolerance[f])
-            {
-              inside = false;
-              break;
-            }
-            if (v <= t.Tolerance[f])
-            {
-              sure = false;
-            }
-          }
-          if (inside && (sure || ContainsExactly(t, i, j, k)))
+          const double x = static_cast<double>(i);
+          if ((sureLine && x > sureLo && x < sureHi) || ContainsExactly(t, i, j, k))
           {
             visit(IndexType{
               { static_cast<IndexValueType>(i), static_cast<IndexValueType>(j), static_cast<IndexValueType>(k) } });
