@@ -5,6 +5,7 @@ set(DBM_EXAMPLES
   CardiacModelDemo
   GeneratePhantom
   RasterizeModel
+  RegisterModel
   )
 foreach(example ${DBM_EXAMPLES})
   add_executable(${example} ${example}.cxx)

@@ -481,6 +481,19 @@ CardiacPhantom::ReferenceTissue(const PointType & q) const
   return Tissue::Background;
 }
 
+CardiacPhantom::PointType
+CardiacPhantom::GetSurfacePoint(bool epicardium, double u, double v, double phase) const
+{
+  const double rs = epicardium ? m_EpicardialShortRadius : m_EndocardialShortRadius;
+  const double rl = epicardium ? m_EpicardialLongRadius : m_EndocardialLongRadius;
+  const double theta = u * std::acos(-m_BaseHeight / rl);
+  PointType    q;
+  q[0] = rs * std::sin(theta) * std::cos(v);
+  q[1] = rs * std::sin(theta) * std::sin(v);
+  q[2] = -rl * std::cos(theta);
+  return this->MapToPhase(this->FromCircular(q), phase);
+}
+
 CardiacPhantom::Tissue
 CardiacPhantom::TissueAt(const PointType & current, double phase) const
 {

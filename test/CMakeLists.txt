@@ -12,6 +12,8 @@ set(DBM_GTESTS
   itkCardiacPhantomGTest.cxx
   itkMeshToImageRasterizerGTest.cxx
   itkImageToTetrahedronDataFilterGTest.cxx
+  itkPointSetTransformEstimationGTest.cxx
+  itkSymmetricAffineICPRegistrationGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.

@@ -21,6 +21,7 @@
 // Small fixtures shared by the test files: known meshes and scratch paths.
 
 #include "itkBiomechanicalModel.h"
+#include "itkTetrahedronGeometry.h"
 
 #include "itksys/SystemTools.hxx"
 
@@ -48,6 +49,60 @@ MakeCube(double size = 1.0, double shift = 0.0)
   auto model = ModelType::New();
   model->SetGeometry(
     points, { { 0, 1, 3, 7 }, { 0, 3, 2, 7 }, { 0, 2, 6, 7 }, { 0, 6, 4, 7 }, { 0, 4, 5, 7 }, { 0, 5, 1, 7 } });
+  return model;
+}
+
+/** n^3 grid-aligned cubes of edge h (in mm) from the origin, each split into 6 (Kuhn) or 5 tetrahedra. */
+inline ModelType::Pointer
+CubeBlock(unsigned int n, double h, bool fiveTets, double shift = 0.0)
+{
+  std::vector<ModelType::PointType>               points;
+  std::vector<ModelType::TetrahedronConnectivity> tets;
+  const auto id = [n](unsigned int i, unsigned int j, unsigned int k) { return (k * (n + 1) + j) * (n + 1) + i; };
+  for (unsigned int k = 0; k <= n; ++k)
+    for (unsigned int j = 0; j <= n; ++j)
+      for (unsigned int i = 0; i <= n; ++i)
+      {
+        ModelType::PointType p;
+        p[0] = shift + h * i;
+        p[1] = shift + h * j;
+        p[2] = shift + h * k;
+        points.push_back(p);
+      }
+  static constexpr unsigned int kuhn[6][4] = { { 0, 1, 3, 7 }, { 0, 3, 2, 7 }, { 0, 2, 6, 7 },
+                                               { 0, 6, 4, 7 }, { 0, 4, 5, 7 }, { 0, 5, 1, 7 } };
+  // Five tetrahedra: four corners and the central one; alternate the two mirror images for conformity.
+  static constexpr unsigned int fiveA[5][4] = {
+    { 0, 1, 2, 4 }, { 1, 3, 2, 7 }, { 1, 4, 5, 7 }, { 2, 6, 4, 7 }, { 1, 2, 4, 7 }
+  };
+  static constexpr unsigned int fiveB[5][4] = {
+    { 1, 0, 3, 5 }, { 0, 2, 3, 6 }, { 0, 4, 5, 6 }, { 3, 7, 5, 6 }, { 0, 3, 5, 6 }
+  };
+  for (unsigned int k = 0; k < n; ++k)
+    for (unsigned int j = 0; j < n; ++j)
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        itk::IdentifierType c[8];
+        for (unsigned int v = 0; v < 8; ++v)
+        {
+          c[v] = id(i + (v & 1), j + ((v >> 1) & 1), k + ((v >> 2) & 1));
+        }
+        const bool   parity = (i + j + k) % 2 == 0;
+        const auto * table = fiveTets ? (parity ? fiveA : fiveB) : kuhn;
+        for (unsigned int t = 0; t < (fiveTets ? 5u : 6u); ++t)
+        {
+          ModelType::TetrahedronConnectivity tet{ c[table[t][0]], c[table[t][1]], c[table[t][2]], c[table[t][3]] };
+          if (itk::TetrahedronGeometry::SignedVolume(points[tet[0]], points[tet[1]], points[tet[2]], points[tet[3]]) <
+              0)
+          {
+            std::swap(tet[1], tet[2]);
+          }
+          tets.push_back(tet);
+        }
+      }
+  auto model = ModelType::New();
+  model->SetGeometry(points, tets);
+  model->InitializeStandardAttributes();
   return model;
 }
 

@@ -37,59 +37,6 @@ using RasterizerType = itk::MeshToImageRasterizer<IdImageType>;
 using itk::TetrahedronGeometry;
 using itk::SizeValueType;
 
-// n^3 grid-aligned cubes of edge h (in mm) from the origin, each split into 6 (Kuhn) or 5 tetrahedra.
-ModelType::Pointer
-CubeBlock(unsigned int n, double h, bool fiveTets, double shift = 0.0)
-{
-  std::vector<ModelType::PointType>               points;
-  std::vector<ModelType::TetrahedronConnectivity> tets;
-  const auto id = [n](unsigned int i, unsigned int j, unsigned int k) { return (k * (n + 1) + j) * (n + 1) + i; };
-  for (unsigned int k = 0; k <= n; ++k)
-    for (unsigned int j = 0; j <= n; ++j)
-      for (unsigned int i = 0; i <= n; ++i)
-      {
-        ModelType::PointType p;
-        p[0] = shift + h * i;
-        p[1] = shift + h * j;
-        p[2] = shift + h * k;
-        points.push_back(p);
-      }
-  static constexpr unsigned int kuhn[6][4] = { { 0, 1, 3, 7 }, { 0, 3, 2, 7 }, { 0, 2, 6, 7 },
-                                               { 0, 6, 4, 7 }, { 0, 4, 5, 7 }, { 0, 5, 1, 7 } };
-  // Five tetrahedra: four corners and the central one; alternate the two mirror images for conformity.
-  static constexpr unsigned int fiveA[5][4] = {
-    { 0, 1, 2, 4 }, { 1, 3, 2, 7 }, { 1, 4, 5, 7 }, { 2, 6, 4, 7 }, { 1, 2, 4, 7 }
-  };
-  static constexpr unsigned int fiveB[5][4] = {
-    { 1, 0, 3, 5 }, { 0, 2, 3, 6 }, { 0, 4, 5, 6 }, { 3, 7, 5, 6 }, { 0, 3, 5, 6 }
-  };
-  for (unsigned int k = 0; k < n; ++k)
-    for (unsigned int j = 0; j < n; ++j)
-      for (unsigned int i = 0; i < n; ++i)
-      {
-        itk::IdentifierType c[8];
-        for (unsigned int v = 0; v < 8; ++v)
-        {
-          c[v] = id(i + (v & 1), j + ((v >> 1) & 1), k + ((v >> 2) & 1));
-        }
-        const bool   parity = (i + j + k) % 2 == 0;
-        const auto * table = fiveTets ? (parity ? fiveA : fiveB) : kuhn;
-        for (unsigned int t = 0; t < (fiveTets ? 5u : 6u); ++t)
-        {
-          ModelType::TetrahedronConnectivity tet{ c[table[t][0]], c[table[t][1]], c[table[t][2]], c[table[t][3]] };
-          if (TetrahedronGeometry::SignedVolume(points[tet[0]], points[tet[1]], points[tet[2]], points[tet[3]]) < 0)
-          {
-            std::swap(tet[1], tet[2]);
-          }
-          tets.push_back(tet);
-        }
-      }
-  auto model = ModelType::New();
-  model->SetGeometry(points, tets);
-  model->InitializeStandardAttributes();
-  return model;
-}
-
 IdImageType::Pointer
 Rasterize(const ModelType * model, const itk::ImageBase<3> * reference)
 {
@@ -286,7 +233,7 @@ TEST(MeshToImageRasterizer, WatertightWhereFacesPassThroughVoxelCentres)
   for (const bool five : { false, true })
   {
     const unsigned int    n = 3;
-    auto                  model = CubeBlock(n, 4.0, five);
+    auto                  model = dbm_test::CubeBlock(n, 4.0, five);
     itk::Point<double, 3> origin;
     origin.Fill(-3.0);
     IdImageType::DirectionType identity;
@@ -429,7 +376,7 @@ TEST(MeshToImageRasterizer, CoverageOfAShiftedCubeIsAnalytic)
 {
   // A 4 mm cube block from 0.25 on a 1 mm grid: voxel k spans [k - 1/2, k + 1/2], so along each axis the
   // fractions are 0.25 (voxel 0), 1 (voxels 1..11), 0.75 (voxel 12); coverage is their product.
-  auto                  model = CubeBlock(3, 4.0, false, 0.25);
+  auto                  model = dbm_test::CubeBlock(3, 4.0, false, 0.25);
   itk::Point<double, 3> origin;
   origin.Fill(0.0);
   IdImageType::DirectionType identity;
@@ -485,7 +432,7 @@ TEST(MeshToImageRasterizer, PaintsCellValues)
 
 TEST(MeshToImageRasterizer, MeshOutsideTheGridAndBadInput)
 {
-  auto                  model = CubeBlock(2, 4.0, false);
+  auto                  model = dbm_test::CubeBlock(2, 4.0, false);
   itk::Point<double, 3> origin;
   origin.Fill(100.0);
   IdImageType::DirectionType identity;
@@ -508,7 +455,7 @@ TEST(MeshToImageRasterizer, MeshOutsideTheGridAndBadInput)
   }
   EXPECT_EQ(claimed, 4u * 8u * 8u);
 
-  auto inverted = CubeBlock(1, 4.0, false);
+  auto inverted = dbm_test::CubeBlock(1, 4.0, false);
   auto tets = inverted->GetTetrahedra();
   std::swap(tets[3][1], tets[3][2]);
   inverted->SetGeometry(itk::TetrahedralMeshTopology::GetPositions(inverted), tets);
@@ -517,7 +464,7 @@ TEST(MeshToImageRasterizer, MeshOutsideTheGridAndBadInput)
   rasterizer->SetReferenceImage(half);
   std::string text = dbm_test::ExceptionText([&] { rasterizer->Update(); });
   EXPECT_NE(text.find("tetrahedron 3"), std::string::npos) << text;
-  auto nan = CubeBlock(1, 4.0, false);
+  auto nan = dbm_test::CubeBlock(1, 4.0, false);
   nan->SetPoint(2, itk::Point<double, 3>(std::nan("")));
   rasterizer->SetInput(nan);
   text = dbm_test::ExceptionText([&] { rasterizer->Update(); });

@@ -160,6 +160,12 @@ public:
   double
   GetTrueEjectionFraction() const;
 
+  /** A point of the true LV endocardial (or epicardial) surface at the given phase: u in [0, 1] runs from the
+   * apex (0) to the base plane (1) along the spheroid's meridian, v in [0, 2 pi) around the long axis. For
+   * scoring segmentations and fits against the exact boundary. */
+  PointType
+  GetSurfacePoint(bool epicardium, double u, double v, double phase) const;
+
   /** Tissue at a world point at the given phase. */
   Tissue
   TissueAt(const PointType & current, double phase) const;

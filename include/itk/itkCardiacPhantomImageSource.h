@@ -129,6 +129,10 @@ public:
   void
   SetGridPreset(GridPresetType preset);
 
+  /** Change the grid size keeping the grid's centre where it is (e.g. to crop a preset around the heart). */
+  void
+  SetSizeKeepingCentre(const SizeType3 & size);
+
   /** Phase of frame f of a 4D sequence: f / NumberOfFrames. */
   double
   GetFramePhase(unsigned int frame) const

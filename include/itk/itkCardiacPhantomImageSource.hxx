@@ -108,6 +108,22 @@ CardiacPhantomImageSource<TOutputImage>::SetGridPreset(GridPresetType preset)
 }
 
 template <typename TOutputImage>
+void
+CardiacPhantomImageSource<TOutputImage>::SetSizeKeepingCentre(const SizeType3 & size)
+{
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    for (unsigned int j = 0; j < 3; ++j)
+    {
+      m_Origin[i] +=
+        m_Direction(i, j) * m_Spacing[j] * 0.5 * (static_cast<double>(m_Size[j]) - static_cast<double>(size[j]));
+    }
+  }
+  m_Size = size;
+  this->Modified();
+}
+
+template <typename TOutputImage>
 double
 CardiacPhantomImageSource<TOutputImage>::GetTissueIntensity(CardiacPhantom::Tissue tissue) const
 {

@@ -1,0 +1,203 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+// RegisterModel: rigid -> similarity -> affine registration of a tetrahedral model (.vtu/.vtk) to a 3D image
+// with the symmetric ICP of section 3.2; writes the transformed model and the transform (ITK .tfm file).
+
+#include "itkBiomechanicalModelFileReader.h"
+#include "itkBiomechanicalModelFileWriter.h"
+#include "itkSymmetricAffineICPRegistration.h"
+
+#include "itkCommand.h"
+#include "itkImageFileReader.h"
+#include "itkTransformFileWriter.h"
+
+#include <cstdlib>
+#include <iostream>
+
+namespace
+{
+using ImageType = itk::Image<float, 3>;
+using RegistrationType = itk::SymmetricAffineICPRegistration<ImageType>;
+using SearchType = RegistrationType::SearchType;
+
+void
+Usage(const char * name)
+{
+  std::cout
+    << "Usage: " << name << " model.vtu image.nii.gz registered.vtu transform.tfm [options]\n"
+    << "Boundary criterion (section 3.1), for the endocardium and the epicardium:\n"
+    << "  --modality M          bright (bright-blood MR, default), black (black-blood MR) or spect: sets the\n"
+    << "                        expected gradient signs (the endocardium rises into bright blood, falls otherwise)\n"
+    << "  --inside MIN MAX      intensity range of the myocardium (on the model's side of a boundary); default: any\n"
+    << "  --threshold T         minimum |gradient| along the normal, intensity per mm (default 0)\n"
+    << "  --extent E            search distance along the normals, mm (default 20)\n"
+    << "Registration:\n"
+    << "  --criterion C         symmetric (default) or leastsquares\n"
+    << "  --final-stage S       rigid, similarity or affine (default)\n"
+    << "  --centre X Y Z --axis AX AY AZ\n"
+    << "                        start by putting the model's centroid on the point and its long axis on the axis\n"
+    << "  --iterations N        maximum iterations per stage (default 50)\n";
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  if (argc >= 2 && std::string(argv[1]) == "--help")
+  {
+    Usage(argv[0]);
+    return 0;
+  }
+  if (argc < 5)
+  {
+    Usage(argv[0]);
+    return 1;
+  }
+  auto                          registration = RegistrationType::New();
+  SearchType::SurfaceParameters endo, epi;
+  endo.Extent = epi.Extent = 20.0;
+  endo.GradientSign = +1;
+  bool                   align = false;
+  itk::Point<double, 3>  centre;
+  itk::Vector<double, 3> axis;
+  for (int i = 5; i < argc; ++i)
+  {
+    const std::string option = argv[i];
+    const auto        need = [&](int n) {
+      if (i + n >= argc)
+      {
+        std::cerr << "option " << option << " needs " << n << " value(s)\n";
+        std::exit(1);
+      }
+    };
+    if (option == "--modality")
+    {
+      need(1);
+      const std::string m = argv[++i];
+      endo.GradientSign = m == "bright" ? +1 : -1;
+      epi.GradientSign = m == "spect" ? -1 : 0;
+      if (m != "bright" && m != "black" && m != "spect")
+      {
+        std::cerr << "unknown modality '" << m << "' (bright, black, spect)\n";
+        return 1;
+      }
+    }
+    else if (option == "--inside")
+    {
+      need(2);
+      endo.InsideMinimum = epi.InsideMinimum = std::atof(argv[++i]);
+      endo.InsideMaximum = epi.InsideMaximum = std::atof(argv[++i]);
+    }
+    else if (option == "--threshold")
+    {
+      need(1);
+      endo.GradientThreshold = epi.GradientThreshold = std::atof(argv[++i]);
+    }
+    else if (option == "--extent")
+    {
+      need(1);
+      endo.Extent = epi.Extent = std::atof(argv[++i]);
+    }
+    else if (option == "--criterion")
+    {
+      need(1);
+      const std::string c = argv[++i];
+      registration->SetCriterion(c == "leastsquares" ? RegistrationType::CriterionType::LeastSquares
+                                                     : RegistrationType::CriterionType::Symmetric);
+    }
+    else if (option == "--final-stage")
+    {
+      need(1);
+      const std::string s = argv[++i];
+      registration->SetFinalStage(s == "rigid"        ? RegistrationType::StageType::Rigid
+                                  : s == "similarity" ? RegistrationType::StageType::Similarity
+                                                      : RegistrationType::StageType::Affine);
+    }
+    else if (option == "--centre")
+    {
+      need(3);
+      for (unsigned int d = 0; d < 3; ++d)
+        centre[d] = std::atof(argv[++i]);
+      align = true;
+    }
+    else if (option == "--axis")
+    {
+      need(3);
+      for (unsigned int d = 0; d < 3; ++d)
+        axis[d] = std::atof(argv[++i]);
+    }
+    else if (option == "--iterations")
+    {
+      need(1);
+      registration->SetMaximumIterationsPerStage(static_cast<unsigned int>(std::atoi(argv[++i])));
+    }
+    else
+    {
+      std::cerr << "unknown option " << option << " (see --help)\n";
+      return 1;
+    }
+  }
+  try
+  {
+    auto modelReader = itk::BiomechanicalModelFileReader::New();
+    modelReader->SetFileName(argv[1]);
+    modelReader->Update();
+    auto imageReader = itk::ImageFileReader<ImageType>::New();
+    imageReader->SetFileName(argv[2]);
+    imageReader->Update();
+    registration->SetInput(modelReader->GetOutput());
+    registration->SetImage(imageReader->GetOutput());
+    registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
+    registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
+    if (align)
+    {
+      if (!(axis.GetNorm() > 0.0))
+      {
+        std::cerr << "--centre needs --axis\n";
+        return 1;
+      }
+      registration->SetInitialTransform(RegistrationType::ComputeAxisAlignment(modelReader->GetOutput(), centre, axis));
+    }
+    auto progress = itk::CStyleCommand::New();
+    progress->SetConstCallback([](const itk::Object * caller, const itk::EventObject &, void *) {
+      const auto * r = static_cast<const RegistrationType *>(caller);
+      const char * stage[3] = { "rigid", "similarity", "affine" };
+      std::cout << stage[static_cast<int>(r->GetCurrentStage())] << " " << r->GetCurrentIteration() << ": "
+                << r->GetNumberOfMatches() << " matches, mean distance " << r->GetMeanMatchDistance() << " mm\n";
+    });
+    registration->AddObserver(itk::IterationEvent(), progress);
+    registration->Update();
+
+    auto modelWriter = itk::BiomechanicalModelFileWriter::New();
+    modelWriter->SetInput(registration->GetOutput());
+    modelWriter->SetFileName(argv[3]);
+    modelWriter->Write();
+    auto transformWriter = itk::TransformFileWriterTemplate<double>::New();
+    transformWriter->SetInput(registration->GetTransform());
+    transformWriter->SetFileName(argv[4]);
+    transformWriter->Update();
+    std::cout << "written " << argv[3] << " and " << argv[4] << " after " << registration->GetTotalIterations()
+              << " iterations\n";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    std::cerr << "error: " << e.GetDescription() << std::endl;
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,179 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkBoundaryPointSearch_h
+#define itkBoundaryPointSearch_h
+
+#include "itkBiomechanicalModel.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkObject.h"
+#include "itkTetrahedralMeshTopology.h"
+
+#include <map>
+#include <vector>
+
+namespace itk
+{
+/** \class BoundaryPointSearch
+ * \brief For each surface vertex of a model, the matched image boundary point along the vertex normal
+ * (Sermesant et al. 2003, sections 3.1 and 3.3.2), shared by SymmetricAffineICPRegistration and
+ * TensorMassDeformableMeshFilter.
+ *
+ * The intensity profile is sampled (trilinear interpolation, physical units, step ProfileStep) along the
+ * outward normal n of the model's surface, from -extent to +extent around the vertex. A sample at signed
+ * distance s is a boundary candidate when the profile's derivative along n is a local extremum of the
+ * expected sign whose magnitude reaches the gradient threshold, and the intensity on the model's side of it
+ * (at s - InsideOffset) lies in the expected range: the "region" criterion of the paper, which tells the
+ * endocardium (myocardium inside, blood beyond) from other edges. The match is the candidate nearest to the
+ * vertex. Samples outside the image end the profile; a vertex without a candidate contributes nothing.
+ *
+ * Parameters depend on the kind of surface, read from the model's SurfaceTag (LV endocardium, RV
+ * endocardium, epicardium, base, untagged), since the profile across the endocardium and across the
+ * epicardium differ; a vertex on the basal rim counts as base. Per anatomical region (the RegionLabel of
+ * the tetrahedra at the vertex) an extent scale and a weight can be set: scale 0 means the region does not
+ * see the image (the paper's occluded or noisy parts). ExtentScale shrinks all extents coarse-to-fine.
+ * Defaults: base and untagged vertices do not search; other surfaces search 10 mm with any gradient sign, no
+ * range check and threshold 0 (set them for a modality; see the tests and examples for MR and SPECT).
+ *
+ * Threaded over vertices.
+ *
+ * \ingroup DeformableBiomechanicalModels
+ */
+template <typename TImage>
+class ITK_TEMPLATE_EXPORT BoundaryPointSearch : public Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(BoundaryPointSearch);
+
+  using Self = BoundaryPointSearch;
+  using Superclass = Object;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(BoundaryPointSearch, Object);
+
+  using ImageType = TImage;
+  using PointType = BiomechanicalModel::PointType;
+  using VectorType = Vector<double, 3>;
+
+  enum class SurfaceClass : unsigned int
+  {
+    EndocardiumLV = 0,
+    EndocardiumRV = 1,
+    Epicardium = 2,
+    Base = 3,
+    Untagged = 4
+  };
+  static constexpr unsigned int NumberOfSurfaceClasses = 5;
+
+  struct SurfaceParameters
+  {
+    double Extent{ 10.0 };          // mm on each side; 0: no search
+    double InsideMinimum{ -1e300 }; // intensity range on the model's side of the boundary
+    double InsideMaximum{ 1e300 };
+    double GradientThreshold{ 0.0 }; // |dI/ds| in intensity per mm
+    int    GradientSign{ 0 };        // +1: intensity rises going outward along n, -1: falls, 0: either
+    double Weight{ 1.0 };
+  };
+  struct RegionParameters
+  {
+    double ExtentScale{ 1.0 };
+    double Weight{ 1.0 };
+  };
+  struct Match
+  {
+    bool      Found{ false };
+    PointType Point;           // the boundary point (world)
+    double    Distance{ 0.0 }; // signed, along the outward normal
+    double    Weight{ 0.0 };
+  };
+
+  void
+  SetImage(const ImageType * image);
+  const ImageType *
+  GetImage() const
+  {
+    return m_Image;
+  }
+  void
+  SetSurfaceParameters(SurfaceClass surface, const SurfaceParameters & parameters)
+  {
+    m_Surface[static_cast<unsigned int>(surface)] = parameters;
+    this->Modified();
+  }
+  const SurfaceParameters &
+  GetSurfaceParameters(SurfaceClass surface) const
+  {
+    return m_Surface[static_cast<unsigned int>(surface)];
+  }
+  void
+  SetRegionParameters(int regionLabel, const RegionParameters & parameters)
+  {
+    m_Regions[regionLabel] = parameters;
+    this->Modified();
+  }
+  itkSetMacro(ExtentScale, double);
+  itkGetConstMacro(ExtentScale, double);
+  /** Sampling step along the profile, mm (default 0.5). */
+  itkSetMacro(ProfileStep, double);
+  itkGetConstMacro(ProfileStep, double);
+  /** Distance from a candidate at which the model-side intensity is read, mm (default 1.5). */
+  itkSetMacro(InsideOffset, double);
+  itkGetConstMacro(InsideOffset, double);
+
+  /** Per surface vertex of the model (TetrahedralMeshTopology::GetSurfaceVertices order): its surface class
+   * and region, from the model's SurfaceTag and RegionLabel. */
+  void
+  SetModel(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology);
+
+  /** Matches for the surface vertices at the given positions (indexed by vertex id) with the given outward
+   * normals; the result is indexed like GetSurfaceVertices(). */
+  std::vector<Match>
+  Search(const std::vector<PointType> & positions, const std::vector<VectorType> & normals) const;
+
+  const std::vector<IdentifierType> &
+  GetSurfaceVertices() const
+  {
+    return m_SurfaceVertices;
+  }
+
+protected:
+  BoundaryPointSearch();
+  ~BoundaryPointSearch() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  typename ImageType::ConstPointer                                    m_Image;
+  typename LinearInterpolateImageFunction<ImageType, double>::Pointer m_Interpolator;
+  std::array<SurfaceParameters, NumberOfSurfaceClasses>               m_Surface;
+  std::map<int, RegionParameters>                                     m_Regions;
+  double                                                              m_ExtentScale{ 1.0 };
+  double                                                              m_ProfileStep{ 0.5 };
+  double                                                              m_InsideOffset{ 1.5 };
+  std::vector<IdentifierType>                                         m_SurfaceVertices;
+  std::vector<unsigned int>                                           m_VertexSurface;
+  std::vector<int>                                                    m_VertexRegion;
+};
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkBoundaryPointSearch.hxx"
+#endif
+
+#endif

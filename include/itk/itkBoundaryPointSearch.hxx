@@ -1,0 +1,194 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkBoundaryPointSearch_hxx
+#define itkBoundaryPointSearch_hxx
+
+#include "itkBoundaryPointSearch.h"
+
+#include "itkMultiThreaderBase.h"
+
+#include <cmath>
+
+namespace itk
+{
+template <typename TImage>
+BoundaryPointSearch<TImage>::BoundaryPointSearch()
+  : m_Interpolator(LinearInterpolateImageFunction<ImageType, double>::New())
+{
+  m_Surface[static_cast<unsigned int>(SurfaceClass::Base)].Extent = 0.0;
+  m_Surface[static_cast<unsigned int>(SurfaceClass::Untagged)].Extent = 0.0;
+}
+
+template <typename TImage>
+void
+BoundaryPointSearch<TImage>::SetImage(const ImageType * image)
+{
+  if (image == nullptr || image->GetBufferedRegion().GetNumberOfPixels() == 0)
+  {
+    itkExceptionMacro("the image to search is null or empty");
+  }
+  m_Image = image;
+  m_Interpolator->SetInputImage(image);
+  this->Modified();
+}
+
+template <typename TImage>
+void
+BoundaryPointSearch<TImage>::SetModel(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology)
+{
+  m_SurfaceVertices = topology.GetSurfaceVertices();
+  m_VertexSurface.resize(m_SurfaceVertices.size());
+  m_VertexRegion.resize(m_SurfaceVertices.size());
+  const int endoLV = static_cast<int>(SurfaceTagFlag::EndocardiumLV);
+  const int endoRV = static_cast<int>(SurfaceTagFlag::EndocardiumRV);
+  const int epi = static_cast<int>(SurfaceTagFlag::Epicardium);
+  const int base = static_cast<int>(SurfaceTagFlag::Base);
+  for (SizeValueType s = 0; s < m_SurfaceVertices.size(); ++s)
+  {
+    const IdentifierType v = m_SurfaceVertices[s];
+    const int            tag = model->GetSurfaceTag(v);
+    SurfaceClass         c = SurfaceClass::Untagged;
+    if (tag & base)
+      c = SurfaceClass::Base;
+    else if (tag & endoLV)
+      c = SurfaceClass::EndocardiumLV;
+    else if (tag & endoRV)
+      c = SurfaceClass::EndocardiumRV;
+    else if (tag & epi)
+      c = SurfaceClass::Epicardium;
+    m_VertexSurface[s] = static_cast<unsigned int>(c);
+    // Region: the smallest label among the vertex's tetrahedra (deterministic).
+    const auto range = topology.GetVertexTetrahedra(v);
+    int        label = std::numeric_limits<int>::max();
+    for (auto t = range.first; t != range.second; ++t)
+    {
+      label = std::min(label, model->GetRegionLabel(*t));
+    }
+    m_VertexRegion[s] = range.first == range.second ? 0 : label;
+  }
+  this->Modified();
+}
+
+template <typename TImage>
+auto
+BoundaryPointSearch<TImage>::Search(const std::vector<PointType> &  positions,
+                                    const std::vector<VectorType> & normals) const -> std::vector<Match>
+{
+  if (!m_Image)
+  {
+    itkExceptionMacro("no image set");
+  }
+  if (!(m_ProfileStep > 0.0))
+  {
+    itkExceptionMacro("profile step " << m_ProfileStep << " must be positive");
+  }
+  std::vector<Match> matches(m_SurfaceVertices.size());
+  const auto         search = [&](SizeValueType s) {
+    const IdentifierType      v = m_SurfaceVertices[s];
+    const SurfaceParameters & p = m_Surface[m_VertexSurface[s]];
+    double                    extentScale = m_ExtentScale, weight = p.Weight;
+    const auto                region = m_Regions.find(m_VertexRegion[s]);
+    if (region != m_Regions.end())
+    {
+      extentScale *= region->second.ExtentScale;
+      weight *= region->second.Weight;
+    }
+    const double extent = p.Extent * extentScale;
+    if (!(extent > 0.0) || !(weight > 0.0) || normals[v].GetSquaredNorm() == 0.0)
+    {
+      return;
+    }
+    const int n = static_cast<int>(std::floor(extent / m_ProfileStep));
+    // Samples from s = -(n + k) h to (n + k) h: k extra on each side for the derivative and the inside offset.
+    const int           margin = 2 + static_cast<int>(std::ceil(m_InsideOffset / m_ProfileStep));
+    const int           count = 2 * (n + margin) + 1;
+    std::vector<double> profile(count);
+    std::vector<char>   valid(count, 0);
+    for (int k = 0; k < count; ++k)
+    {
+      const double distance = (k - (n + margin)) * m_ProfileStep;
+      PointType    x = positions[v] + normals[v] * distance;
+      if (m_Interpolator->IsInsideBuffer(x))
+      {
+        profile[k] = m_Interpolator->Evaluate(x);
+        valid[k] = 1;
+      }
+    }
+    const auto derivative = [&](int k) { return (profile[k + 1] - profile[k - 1]) / (2.0 * m_ProfileStep); };
+    const int  insideSteps = static_cast<int>(std::lround(m_InsideOffset / m_ProfileStep));
+    int        best = -1;
+    for (int offset = 0; offset <= n && best < 0; ++offset)
+    {
+      // Nearest first: s = +offset, then -offset.
+      for (const int sign : { 1, -1 })
+      {
+        const int k = (n + margin) + sign * offset;
+        if (!valid[k - 2] || !valid[k - 1] || !valid[k] || !valid[k + 1] || !valid[k + 2] || !valid[k - insideSteps])
+        {
+          continue;
+        }
+        const double g = derivative(k);
+        const double oriented = p.GradientSign == 0 ? std::abs(g) : p.GradientSign * g;
+        const double before = p.GradientSign == 0 ? std::abs(derivative(k - 1)) : p.GradientSign * derivative(k - 1);
+        const double after = p.GradientSign == 0 ? std::abs(derivative(k + 1)) : p.GradientSign * derivative(k + 1);
+        const double inside = profile[k - insideSteps];
+        if (oriented > 0.0 && oriented >= p.GradientThreshold && oriented >= before && oriented > after &&
+            inside >= p.InsideMinimum && inside <= p.InsideMaximum)
+        {
+          best = k;
+          break;
+        }
+        if (offset == 0)
+        {
+          break; // s = 0 once
+        }
+      }
+    }
+    if (best >= 0)
+    {
+      Match & m = matches[s];
+      m.Found = true;
+      m.Distance = (best - (n + margin)) * m_ProfileStep;
+      m.Point = positions[v] + normals[v] * m.Distance;
+      m.Weight = weight;
+    }
+  };
+  MultiThreaderBase::Pointer threader = MultiThreaderBase::New();
+  threader->ParallelizeArray(0, m_SurfaceVertices.size(), search, nullptr);
+  return matches;
+}
+
+template <typename TImage>
+void
+BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  const char * names[NumberOfSurfaceClasses] = { "EndocardiumLV", "EndocardiumRV", "Epicardium", "Base", "Untagged" };
+  for (unsigned int c = 0; c < NumberOfSurfaceClasses; ++c)
+  {
+    const auto & p = m_Surface[c];
+    os << indent << names[c] << ": extent " << p.Extent << " mm, inside [" << p.InsideMinimum << ", " << p.InsideMaximum
+       << "], gradient >= " << p.GradientThreshold << " sign " << p.GradientSign << ", weight " << p.Weight
+       << std::endl;
+  }
+  os << indent << "ExtentScale: " << m_ExtentScale << ", ProfileStep: " << m_ProfileStep
+     << ", InsideOffset: " << m_InsideOffset << std::endl;
+}
+} // namespace itk
+
+#endif

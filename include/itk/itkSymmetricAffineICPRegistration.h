@@ -1,0 +1,172 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkSymmetricAffineICPRegistration_h
+#define itkSymmetricAffineICPRegistration_h
+
+#include "itkAffineTransform.h"
+#include "itkBiomechanicalModel.h"
+#include "itkBoundaryPointSearch.h"
+#include "itkDataObjectDecorator.h"
+#include "itkPointSetTransformEstimation.h"
+#include "itkProcessObject.h"
+
+namespace itk
+{
+/** \class SymmetricAffineICPRegistration
+ * \brief Global registration of a model to an image (Sermesant et al. 2003, section 3.2): an Iterative Closest
+ * Point loop in which each surface vertex is matched to the boundary point found along its normal
+ * (BoundaryPointSearch, section 3.1) and the transform re-estimated from the matches, first rigid, then
+ * similarity, then affine, each stage to convergence.
+ *
+ * The estimator is the paper's symmetric criterion (Criterion Symmetric, default) or plain least squares
+ * (LeastSquares), so both can be compared on the same data (see PointSetTransformEstimation): with noisy
+ * matches least squares shrinks the model and can collapse it to a singular transform, the symmetric
+ * criterion does not. The rigid stage is the same for both.
+ *
+ * Each iteration transforms the input model's vertices by the current transform, recomputes the outward
+ * normals, searches the image, and estimates the transform that maps the model's own vertices onto their
+ * matches. A stage converges when no vertex moves more than ConvergenceTolerance (mm) between iterations, or
+ * after MaximumIterationsPerStage; the boundary search extent is scaled by StageExtentScale for each stage
+ * (coarse to fine). The initial transform (default identity) is settable, and ComputeAxisAlignment gives the
+ * rigid transform that puts the model's centroid and long axis on a given point and axis (the paper's initial
+ * superimposition of image and model axes). Observers get an IterationEvent after every iteration.
+ *
+ * Inputs: the model (input 0) and the image ("Image"). Outputs: the transformed model (output 0, all
+ * arrays kept) and the AffineTransform (GetTransformOutput, a decorated output). Errors (itk::ExceptionObject,
+ * with the stage and iteration): no image, a model with no surface or bad tetrahedra, too few matches,
+ * degenerate matches (collinear, non-unique or singular estimate), a transform that inverts the model.
+ *
+ * \ingroup DeformableBiomechanicalModels
+ */
+template <typename TImage>
+class ITK_TEMPLATE_EXPORT SymmetricAffineICPRegistration : public ProcessObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(SymmetricAffineICPRegistration);
+
+  using Self = SymmetricAffineICPRegistration;
+  using Superclass = ProcessObject;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(SymmetricAffineICPRegistration, ProcessObject);
+
+  using ImageType = TImage;
+  using ModelType = BiomechanicalModel;
+  using TransformType = AffineTransform<double, 3>;
+  using DecoratedTransformType = DataObjectDecorator<TransformType>;
+  using SearchType = BoundaryPointSearch<TImage>;
+  using CriterionType = PointSetTransformEstimation::CriterionType;
+  using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
+
+  enum class StageType
+  {
+    Rigid = 0,
+    Similarity = 1,
+    Affine = 2
+  };
+
+  using Superclass::SetInput;
+  void
+  SetInput(const ModelType * model);
+  const ModelType *
+  GetInput() const;
+  itkSetInputMacro(Image, ImageType);
+  itkGetInputMacro(Image, ImageType);
+
+  ModelType *
+  GetOutput();
+  const DecoratedTransformType *
+  GetTransformOutput() const;
+  const TransformType *
+  GetTransform() const
+  {
+    return this->GetTransformOutput()->Get();
+  }
+
+  /** The boundary search: set its surface parameters for the image's modality. */
+  itkGetModifiableObjectMacro(BoundarySearch, SearchType);
+
+  itkSetEnumMacro(Criterion, CriterionType);
+  itkGetEnumMacro(Criterion, CriterionType);
+  /** The last stage run (Rigid: rigid only; Similarity: rigid then similarity; Affine: all three). */
+  itkSetEnumMacro(FinalStage, StageType);
+  itkGetEnumMacro(FinalStage, StageType);
+  itkSetMacro(MaximumIterationsPerStage, unsigned int);
+  itkGetConstMacro(MaximumIterationsPerStage, unsigned int);
+  itkSetMacro(ConvergenceTolerance, double);
+  itkGetConstMacro(ConvergenceTolerance, double);
+  void
+  SetStageExtentScale(StageType stage, double scale)
+  {
+    m_StageExtentScale[static_cast<unsigned int>(stage)] = scale;
+    this->Modified();
+  }
+
+  void
+  SetInitialTransform(const TransformType * transform);
+  itkGetConstObjectMacro(InitialTransform, TransformType);
+
+  /** State for observers of IterationEvent. */
+  itkGetConstMacro(CurrentStage, StageType);
+  itkGetConstMacro(CurrentIteration, unsigned int);
+  /** Matches found and their mean |signed distance| (mm) at the last iteration. */
+  itkGetConstMacro(NumberOfMatches, SizeValueType);
+  itkGetConstMacro(MeanMatchDistance, double);
+  itkGetConstMacro(TotalIterations, unsigned int);
+
+  /** Rigid transform putting the model's vertex centroid on centre and its long axis (principal axis of its
+   * vertices, oriented from apex to base by the base-tagged vertices when there are some) on axis. */
+  static typename TransformType::Pointer
+  ComputeAxisAlignment(const ModelType * model, const Point<double, 3> & centre, const Vector<double, 3> & axis);
+
+protected:
+  SymmetricAffineICPRegistration();
+  ~SymmetricAffineICPRegistration() override = default;
+  using Superclass::MakeOutput;
+  DataObject::Pointer
+  MakeOutput(DataObjectPointerArraySizeType idx) override;
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  typename SearchType::Pointer         m_BoundarySearch;
+  CriterionType                        m_Criterion{ CriterionType::Symmetric };
+  StageType                            m_FinalStage{ StageType::Affine };
+  unsigned int                         m_MaximumIterationsPerStage{ 50 };
+  double                               m_ConvergenceTolerance{ 0.05 };
+  std::array<double, 3>                m_StageExtentScale{ { 1.0, 0.8, 0.6 } };
+  typename TransformType::ConstPointer m_InitialTransform;
+  StageType                            m_CurrentStage{ StageType::Rigid };
+  unsigned int                         m_CurrentIteration{ 0 };
+  unsigned int                         m_TotalIterations{ 0 };
+  SizeValueType                        m_NumberOfMatches{ 0 };
+  double                               m_MeanMatchDistance{ 0.0 };
+};
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkSymmetricAffineICPRegistration.hxx"
+#endif
+
+#endif

@@ -1,0 +1,322 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkSymmetricAffineICPRegistration_hxx
+#define itkSymmetricAffineICPRegistration_hxx
+
+#include "itkSymmetricAffineICPRegistration.h"
+
+#include "itkTetrahedralMeshTopology.h"
+
+#include <cmath>
+
+namespace itk
+{
+template <typename TImage>
+SymmetricAffineICPRegistration<TImage>::SymmetricAffineICPRegistration()
+  : m_BoundarySearch(SearchType::New())
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->AddRequiredInputName("Image");
+  this->SetNumberOfRequiredOutputs(2);
+  this->SetNthOutput(0, this->MakeOutput(0));
+  this->SetNthOutput(1, this->MakeOutput(1));
+}
+
+template <typename TImage>
+DataObject::Pointer
+SymmetricAffineICPRegistration<TImage>::MakeOutput(DataObjectPointerArraySizeType idx)
+{
+  if (idx == 1)
+  {
+    auto decorated = DecoratedTransformType::New();
+    decorated->Set(TransformType::New());
+    return decorated.GetPointer();
+  }
+  return ModelType::New().GetPointer();
+}
+
+template <typename TImage>
+void
+SymmetricAffineICPRegistration<TImage>::SetInput(const ModelType * model)
+{
+  this->ProcessObject::SetNthInput(0, const_cast<ModelType *>(model));
+}
+
+template <typename TImage>
+auto
+SymmetricAffineICPRegistration<TImage>::GetInput() const -> const ModelType *
+{
+  return dynamic_cast<const ModelType *>(this->ProcessObject::GetInput(0));
+}
+
+template <typename TImage>
+auto
+SymmetricAffineICPRegistration<TImage>::GetOutput() -> ModelType *
+{
+  return dynamic_cast<ModelType *>(this->ProcessObject::GetOutput(0));
+}
+
+template <typename TImage>
+auto
+SymmetricAffineICPRegistration<TImage>::GetTransformOutput() const -> const DecoratedTransformType *
+{
+  return dynamic_cast<const DecoratedTransformType *>(this->ProcessObject::GetOutput(1));
+}
+
+template <typename TImage>
+void
+SymmetricAffineICPRegistration<TImage>::SetInitialTransform(const TransformType * transform)
+{
+  m_InitialTransform = transform;
+  this->Modified();
+}
+
+template <typename TImage>
+void
+SymmetricAffineICPRegistration<TImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  if (auto * image = const_cast<ImageType *>(this->GetImage()))
+  {
+    image->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+namespace SymmetricAffineICPRegistrationDetail
+{
+// x -> A x + t as an itk::AffineTransform.
+inline AffineTransform<double, 3>::Pointer
+ToTransform(const Eigen::Matrix3d & A, const Eigen::Vector3d & t)
+{
+  auto                                         transform = AffineTransform<double, 3>::New();
+  AffineTransform<double, 3>::MatrixType       matrix;
+  AffineTransform<double, 3>::OutputVectorType offset;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    for (unsigned int j = 0; j < 3; ++j)
+    {
+      matrix(i, j) = A(i, j);
+    }
+    offset[i] = t(i);
+  }
+  transform->SetMatrix(matrix);
+  transform->SetOffset(offset);
+  return transform;
+}
+} // namespace SymmetricAffineICPRegistrationDetail
+
+template <typename TImage>
+auto
+SymmetricAffineICPRegistration<TImage>::ComputeAxisAlignment(const ModelType * model, const Point<double, 3> & centre,
+                                                             const Vector<double, 3> & axis) ->
+  typename TransformType::Pointer
+{
+  using Vector3 = Eigen::Vector3d;
+  const auto positions = TetrahedralMeshTopology::GetPositions(model);
+  if (positions.empty() || !(axis.GetNorm() > 0.0))
+  {
+    itkGenericExceptionMacro("axis alignment needs a model with vertices and a non-zero axis");
+  }
+  Vector3 mean = Vector3::Zero(), baseMean = Vector3::Zero();
+  double  bases = 0.0;
+  for (IdentifierType v = 0; v < positions.size(); ++v)
+  {
+    const Vector3 p(positions[v][0], positions[v][1], positions[v][2]);
+    mean += p;
+    if (model->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base))
+    {
+      baseMean += p;
+      bases += 1.0;
+    }
+  }
+  mean /= static_cast<double>(positions.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto & q : positions)
+  {
+    const Vector3 d = Vector3(q[0], q[1], q[2]) - mean;
+    scatter += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter);
+  Vector3                                        from = eigen.eigenvectors().col(2);
+  if (bases > 0.0 && from.dot(baseMean / bases - mean) < 0.0)
+  {
+    from = -from; // apex to base
+  }
+  Vector3 to(axis[0], axis[1], axis[2]);
+  to.normalize();
+  // Smallest rotation taking from onto to.
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix();
+  return SymmetricAffineICPRegistrationDetail::ToTransform(R, Vector3(centre[0], centre[1], centre[2]) - R * mean);
+}
+
+template <typename TImage>
+void
+SymmetricAffineICPRegistration<TImage>::GenerateData()
+{
+  using Estimation = PointSetTransformEstimation;
+  using Vector3 = Estimation::Vector3;
+  const ModelType * input = this->GetInput();
+  const ImageType * image = this->GetImage();
+  if (input == nullptr || image == nullptr)
+  {
+    itkExceptionMacro("a model (input 0) and an image are needed");
+  }
+  input->CheckTetrahedra();
+  const TetrahedralMeshTopology topology(input);
+  if (topology.GetSurfaceVertices().size() < 4)
+  {
+    itkExceptionMacro("the model has " << topology.GetSurfaceVertices().size()
+                                       << " surface vertices; at least 4 needed");
+  }
+  const auto original = TetrahedralMeshTopology::GetPositions(input);
+  m_BoundarySearch->SetImage(image);
+  m_BoundarySearch->SetModel(input, topology);
+  const auto & surface = m_BoundarySearch->GetSurfaceVertices();
+
+  Estimation::Result current;
+  if (m_InitialTransform)
+  {
+    for (unsigned int i = 0; i < 3; ++i)
+    {
+      for (unsigned int j = 0; j < 3; ++j)
+      {
+        current.A(i, j) = m_InitialTransform->GetMatrix()(i, j);
+      }
+      current.t(i) = m_InitialTransform->GetOffset()[i];
+    }
+  }
+  const auto apply = [&original](const Estimation::Result & r) {
+    std::vector<ModelType::PointType> moved(original.size());
+    for (SizeValueType v = 0; v < original.size(); ++v)
+    {
+      const Vector3 p = r.A * Vector3(original[v][0], original[v][1], original[v][2]) + r.t;
+      moved[v] = ModelType::PointType(p.data());
+    }
+    return moved;
+  };
+  std::vector<ModelType::PointType> positions = apply(current);
+  m_TotalIterations = 0;
+  const double extentScale = m_BoundarySearch->GetExtentScale();
+  for (unsigned int stage = 0; stage <= static_cast<unsigned int>(m_FinalStage); ++stage)
+  {
+    m_CurrentStage = static_cast<StageType>(stage);
+    m_BoundarySearch->SetExtentScale(extentScale * m_StageExtentScale[stage]);
+    for (m_CurrentIteration = 0; m_CurrentIteration < m_MaximumIterationsPerStage; ++m_CurrentIteration)
+    {
+      const auto           normals = topology.ComputeVertexNormals(positions);
+      const auto           matches = m_BoundarySearch->Search(positions, normals);
+      std::vector<Vector3> m, d;
+      std::vector<double>  w;
+      double               distance = 0.0;
+      for (SizeValueType s = 0; s < surface.size(); ++s)
+      {
+        if (matches[s].Found)
+        {
+          const auto & p = original[surface[s]];
+          m.emplace_back(p[0], p[1], p[2]);
+          d.emplace_back(matches[s].Point[0], matches[s].Point[1], matches[s].Point[2]);
+          w.push_back(matches[s].Weight);
+          distance += std::abs(matches[s].Distance);
+        }
+      }
+      m_NumberOfMatches = m.size();
+      m_MeanMatchDistance = m.empty() ? 0.0 : distance / m.size();
+      Estimation::Result next;
+      try
+      {
+        if (stage == 0)
+        {
+          next = Estimation::Rigid(m, d, w);
+        }
+        else if (stage == 1)
+        {
+          next = Estimation::Similarity(m, d, w, m_Criterion);
+        }
+        else
+        {
+          next = Estimation::Affine(m, d, w, m_Criterion);
+        }
+      }
+      catch (const ExceptionObject & e)
+      {
+        // Keep the estimator's own sentence, without its "ITK ERROR: " prefix.
+        std::string reason = e.GetDescription();
+        const auto  prefix = reason.find("ITK ERROR: ");
+        if (prefix == 0)
+        {
+          reason = reason.substr(11);
+        }
+        itkExceptionMacro("stage " << (stage == 0   ? "rigid"
+                                       : stage == 1 ? "similarity"
+                                                    : "affine")
+                                   << ", iteration " << m_CurrentIteration << ": " << reason);
+      }
+      const double det = next.A.determinant();
+      if (!(det > 1e-6) || !next.A.allFinite() || !next.t.allFinite())
+      {
+        itkExceptionMacro("stage " << (stage == 0   ? "rigid"
+                                       : stage == 1 ? "similarity"
+                                                    : "affine")
+                                   << ", iteration " << m_CurrentIteration
+                                   << ": the estimated transform collapses or inverts the model (det " << det << ")");
+      }
+      const auto moved = apply(next);
+      double     change = 0.0;
+      for (SizeValueType v = 0; v < moved.size(); ++v)
+      {
+        change = std::max(change, moved[v].EuclideanDistanceTo(positions[v]));
+      }
+      current = next;
+      positions = moved;
+      ++m_TotalIterations;
+      this->InvokeEvent(IterationEvent());
+      if (change < m_ConvergenceTolerance)
+      {
+        break;
+      }
+    }
+  }
+  m_BoundarySearch->SetExtentScale(extentScale);
+
+  ModelType * output = this->GetOutput();
+  output->DeepCopy(input);
+  for (SizeValueType v = 0; v < positions.size(); ++v)
+  {
+    output->SetPoint(v, positions[v]);
+  }
+  auto transform = SymmetricAffineICPRegistrationDetail::ToTransform(current.A, current.t);
+  const_cast<DecoratedTransformType *>(this->GetTransformOutput())->Set(transform);
+}
+
+template <typename TImage>
+void
+SymmetricAffineICPRegistration<TImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Criterion: " << (m_Criterion == CriterionType::Symmetric ? "Symmetric" : "LeastSquares")
+     << std::endl;
+  os << indent << "FinalStage: " << static_cast<int>(m_FinalStage) << std::endl;
+  os << indent << "MaximumIterationsPerStage: " << m_MaximumIterationsPerStage << std::endl;
+  os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
+  os << indent << "StageExtentScale: " << m_StageExtentScale[0] << ", " << m_StageExtentScale[1] << ", "
+     << m_StageExtentScale[2] << std::endl;
+  m_BoundarySearch->Print(os, indent.GetNextIndent());
+}
+} // namespace itk
+
+#endif

@@ -1,0 +1,320 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "dbmRegistrationHelpers.h"
+#include "dbmTestHelpers.h"
+#include "itkBoundaryPointSearch.h"
+#include "itkCardiacPhantomImageSource.h"
+#include "itkLeftVentricleModelSource.h"
+#include "itkMeshToImageRasterizer.h"
+#include "itkSymmetricAffineICPRegistration.h"
+#include "itkTetrahedralMeshTopology.h"
+
+#include "itkCommand.h"
+#include "vnl/vnl_det.h"
+#include "itkImageRegionIterator.h"
+#include "itkImageRegionIteratorWithIndex.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+namespace
+{
+using namespace dbm_registration;
+
+RegistrationType::Pointer
+Register(const ModelType * model, const ImageType * image, Modality modality,
+         const RegistrationType::TransformType * start,
+         RegistrationType::CriterionType         criterion = RegistrationType::CriterionType::Symmetric)
+{
+  auto registration = RegistrationType::New();
+  registration->SetInput(model);
+  registration->SetImage(image);
+  registration->SetInitialTransform(start);
+  registration->SetCriterion(criterion);
+  Configure(registration->GetModifiableBoundarySearch(), modality, modality == Modality::SPECT ? 24.0 : 20.0);
+  registration->Update();
+  return registration;
+}
+} // namespace
+
+TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
+{
+  // A cube model of half-width 15 mm centred at 0 in an image with a rising step at |x|_inf = 18 mm: on the
+  // face centres the normals are axis-aligned and the boundary is 3 mm outward.
+  auto model = dbm_test::CubeBlock(3, 10.0, false, -15.0);
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    model->SetSurfaceTag(v, static_cast<int>(itk::SurfaceTagFlag::Epicardium));
+  }
+  auto image = ImageType::New();
+  image->SetRegions(itk::Size<3>{ { 60, 60, 60 } });
+  ImageType::PointType origin;
+  origin.Fill(-29.5);
+  image->SetOrigin(origin);
+  image->Allocate();
+  itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    ImageType::PointType p;
+    image->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+    const double r = std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
+    it.Set(static_cast<float>(100.0 + 700.0 / (1.0 + std::exp(-(r - 18.0) / 0.7))));
+  }
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         positions = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                         normals = topology.ComputeVertexNormals(positions);
+  auto                               search = SearchType::New();
+  search->SetImage(image);
+  search->SetModel(model, topology);
+  SearchType::SurfaceParameters p;
+  p.Extent = 8.0;
+  p.GradientSign = +1;
+  p.InsideMinimum = 50;
+  p.InsideMaximum = 400;
+  p.GradientThreshold = 50;
+  search->SetSurfaceParameters(Surface::Epicardium, p);
+  const auto faceCentre = [&](itk::IdentifierType v) {
+    int onFace = 0;
+    for (unsigned int d = 0; d < 3; ++d)
+      onFace += std::abs(std::abs(positions[v][d]) - 15.0) < 1e-9;
+    return onFace == 1;
+  };
+  auto         matches = search->Search(positions, normals);
+  unsigned int checked = 0;
+  for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+  {
+    const auto v = search->GetSurfaceVertices()[s];
+    if (!faceCentre(v))
+      continue;
+    ASSERT_TRUE(matches[s].Found) << "vertex " << v;
+    EXPECT_NEAR(matches[s].Distance, 3.0, 0.25 + 1e-9) << "vertex " << v; // half the profile step
+    EXPECT_NEAR(matches[s].Point.EuclideanDistanceTo(positions[v] + normals[v] * 3.0), 0.0, 0.25 + 1e-9);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6u * 4u); // 2 x 2 interior vertices per face
+  // The wrong sign, the wrong inside range, too short an extent, a disabled region: no matches.
+  for (int variant = 0; variant < 4; ++variant)
+  {
+    auto q = p;
+    if (variant == 0)
+      q.GradientSign = -1;
+    if (variant == 1)
+      q.InsideMinimum = 500;
+    if (variant == 2)
+      q.Extent = 2.0;
+    search->SetSurfaceParameters(Surface::Epicardium, q);
+    search->SetRegionParameters(0, SearchType::RegionParameters{ variant == 3 ? 0.0 : 1.0, 1.0 });
+    matches = search->Search(positions, normals);
+    unsigned int found = 0;
+    for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+      found += matches[s].Found && faceCentre(search->GetSurfaceVertices()[s]);
+    EXPECT_EQ(found, 0u) << "variant " << variant;
+  }
+  // Profiles that leave the image: a small image around one face only; no crash, nothing found elsewhere.
+  search->SetRegionParameters(0, SearchType::RegionParameters{ 1.0, 1.0 });
+  search->SetSurfaceParameters(Surface::Epicardium, p);
+  auto small = ImageType::New();
+  small->SetRegions(itk::Size<3>{ { 10, 10, 10 } });
+  small->SetOrigin(origin);
+  small->Allocate(true);
+  search->SetImage(small);
+  matches = search->Search(positions, normals);
+  for (const auto & m : matches)
+    EXPECT_FALSE(m.Found);
+}
+
+TEST(SymmetricAffineICPRegistration, RecoversAKnownMotionOfAnImageMadeFromTheModel)
+{
+  // Image: the model's own wall, bright (coverage-weighted), in a 1 mm grid. Move the model by a known
+  // similarity and register it back: the registration must undo the motion.
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  ModelType::Pointer model = source->GetOutput();
+  auto               rasterizer = itk::MeshToImageRasterizer<ImageType>::New();
+  rasterizer->SetInput(model);
+  rasterizer->SetSize({ { 110, 110, 120 } });
+  ImageType::PointType origin;
+  origin[0] = origin[1] = -54.5;
+  origin[2] = -74.5;
+  rasterizer->SetOrigin(origin);
+  rasterizer->SetOutputMode(itk::MeshToImageRasterizer<ImageType>::OutputModeType::Coverage);
+  rasterizer->Update();
+  ImageType::Pointer                  image = rasterizer->GetOutput();
+  itk::ImageRegionIterator<ImageType> it(image, image->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+    it.Set(100.0f + 800.0f * it.Get());
+
+  const double          a = 12.0 * M_PI / 180.0;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(a, Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+  auto                  start = RegistrationType::TransformType::New();
+  RegistrationType::TransformType::MatrixType       matrix;
+  RegistrationType::TransformType::OutputVectorType shift;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    for (unsigned int j = 0; j < 3; ++j)
+      matrix(i, j) = 1.1 * R(i, j);
+    shift[i] = (i == 0 ? 6.0 : i == 1 ? -4.0 : 3.0);
+  }
+  start->SetMatrix(matrix);
+  start->SetOffset(shift);
+  auto registration = RegistrationType::New();
+  registration->SetInput(model);
+  registration->SetImage(image);
+  registration->SetInitialTransform(start);
+  registration->SetFinalStage(RegistrationType::StageType::Similarity);
+  registration->SetConvergenceTolerance(0.005); // noise-free: converge tightly
+  registration->SetMaximumIterationsPerStage(100);
+  SearchType::SurfaceParameters p;
+  p.Extent = 15.0;
+  p.InsideMinimum = 500; // the model's side is the bright wall
+  p.GradientThreshold = 50;
+  p.GradientSign = -1;
+  for (const auto s : { Surface::EndocardiumLV, Surface::Epicardium })
+    registration->GetModifiableBoundarySearch()->SetSurfaceParameters(s, p);
+  unsigned int iterations = 0;
+  auto         observer = itk::CStyleCommand::New();
+  observer->SetCallback(
+    [](itk::Object *, const itk::EventObject &, void * count) { ++*static_cast<unsigned int *>(count); });
+  observer->SetClientData(&iterations);
+  registration->AddObserver(itk::IterationEvent(), observer);
+  registration->Update();
+  // The generic model is a solid of revolution about z, so a rotation about z is invisible in the image: the
+  // model must come back onto itself as a set, i.e. every vertex keeps its height and its radius.
+  const auto * T = registration->GetTransform();
+  double       worst = 0.0;
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    const auto p = model->GetPoint(v);
+    const auto q = T->TransformPoint(p);
+    worst = std::max({ worst, std::abs(q[2] - p[2]), std::abs(std::hypot(q[0], q[1]) - std::hypot(p[0], p[1])) });
+  }
+  std::cout << "worst height/radius error " << worst << " mm after " << registration->GetTotalIterations()
+            << " iterations, mean match distance " << registration->GetMeanMatchDistance() << " mm over "
+            << registration->GetNumberOfMatches() << " matches" << std::endl;
+  EXPECT_LT(worst, 0.5); // mm, on a 1 mm grid
+  EXPECT_EQ(iterations, registration->GetTotalIterations());
+  EXPECT_GT(iterations, 3u);
+  // The output model is the input moved by the transform, with every array kept.
+  const ModelType * out = registration->GetOutput();
+  EXPECT_LT(out->GetPoint(100).EuclideanDistanceTo(T->TransformPoint(model->GetPoint(100))), 1e-9);
+  EXPECT_TRUE(out->HasCellArray("RegionLabel"));
+}
+
+class SymmetricAffineICPRegistrationOnThePhantom : public ::testing::TestWithParam<Modality>
+{};
+
+TEST_P(SymmetricAffineICPRegistrationOnThePhantom, ReachesTheTrueBoundaries)
+{
+  const Modality modality = GetParam();
+  auto           frame = Frame(modality);
+  auto           source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  const itk::CardiacPhantom * phantom = frame->GetModifiablePhantom();
+  const double                inPlane = frame->GetSpacing()[0];
+  // Poses at the limits of the stated range: rotations to 30 deg, offsets to 15 mm, scales 0.8 to 1.25.
+  const double poses[4][3] = { { 0, 0, 1 }, { 30, 0, 1 }, { 15, 15, 0.8 }, { -20, 10, 1.25 } };
+  for (const auto & pose : poses)
+  {
+    auto         start = StartPose(source->GetOutput(), phantom, pose[0], pose[1], pose[2]);
+    auto         registration = Register(source->GetOutput(), frame->GetOutput(), modality, start);
+    const double distance = MeanSurfaceDistance(registration->GetOutput(), phantom, 0.0);
+    std::cout << "pose (" << pose[0] << " deg, " << pose[1] << " mm, x" << pose[2] << "): mean surface distance "
+              << distance << " mm = " << distance / inPlane << " voxels, " << registration->GetTotalIterations()
+              << " iterations" << std::endl;
+    EXPECT_LT(distance, 1.5 * inPlane) << "pose " << pose[0] << " deg, " << pose[1] << " mm, x" << pose[2];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modalities, SymmetricAffineICPRegistrationOnThePhantom,
+                         ::testing::Values(Modality::BrightBlood, Modality::BlackBlood, Modality::SPECT));
+
+TEST(SymmetricAffineICPRegistration, BadInputGivesClearErrors)
+{
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  auto flat = ImageType::New();
+  flat->SetRegions(itk::Size<3>{ { 40, 40, 40 } });
+  ImageType::PointType origin;
+  origin.Fill(-60.0);
+  flat->SetOrigin(origin);
+  ImageType::SpacingType spacing;
+  spacing.Fill(3.0);
+  flat->SetSpacing(spacing);
+  flat->Allocate();
+  flat->FillBuffer(100.0f);
+  auto registration = RegistrationType::New();
+  registration->SetInput(source->GetOutput());
+  registration->SetImage(flat);
+  std::string text = dbm_test::ExceptionText([&] { registration->Update(); });
+  EXPECT_NE(text.find("stage rigid, iteration 0: only 0 matches"), std::string::npos) << text;
+  auto none = RegistrationType::New();
+  none->SetInput(source->GetOutput());
+  text = dbm_test::ExceptionText([&] { none->Update(); });
+  EXPECT_NE(text.find("Image"), std::string::npos) << text;
+}
+
+TEST(SymmetricAffineICPRegistration, LeastSquaresShrinksTheModelOnNoisyImages)
+{
+  // Section 3.2 on a very noisy image (SNR 1) with a permissive boundary criterion (any gradient, no
+  // intensity range), so that matches are mostly noise: least squares ends with a smaller model than the
+  // symmetric criterion, in both bright-blood MR and SPECT. (The filter estimates each iteration's transform
+  // from the model's own vertices, not incrementally, so the shrink does not compound into a collapse here;
+  // see PointSetTransformEstimation.IncrementalLeastSquaresIcpCollapses for the collapse itself.)
+  for (const Modality modality : { Modality::BrightBlood, Modality::SPECT })
+  {
+    auto source = SourceType::New();
+    source->SetGridPreset(modality == Modality::SPECT ? SourceType::GridPresetType::SPECT64
+                                                      : SourceType::GridPresetType::BFFE256x256x18);
+    if (modality != Modality::SPECT)
+    {
+      itk::Size<3> size = source->GetSize();
+      size[0] = size[1] = 128;
+      source->SetSizeKeepingCentre(size);
+    }
+    source->SetNoise(SourceType::NoiseType::Gaussian);
+    source->SetSignalToNoiseRatio(1.0);
+    source->Update();
+    auto model = itk::LeftVentricleModelSource::New();
+    model->Update();
+    auto   start = StartPose(model->GetOutput(), source->GetModifiablePhantom(), 10.0, 5.0, 1.0);
+    double det[2];
+    for (const auto criterion :
+         { RegistrationType::CriterionType::LeastSquares, RegistrationType::CriterionType::Symmetric })
+    {
+      auto registration = RegistrationType::New();
+      registration->SetInput(model->GetOutput());
+      registration->SetImage(source->GetOutput());
+      registration->SetInitialTransform(start);
+      registration->SetCriterion(criterion);
+      registration->SetMaximumIterationsPerStage(40);
+      SearchType::SurfaceParameters p;
+      p.Extent = 25.0;
+      for (const auto s : { Surface::EndocardiumLV, Surface::Epicardium })
+        registration->GetModifiableBoundarySearch()->SetSurfaceParameters(s, p);
+      registration->Update();
+      const bool ls = criterion == RegistrationType::CriterionType::LeastSquares;
+      det[ls ? 0 : 1] = vnl_det(registration->GetTransform()->GetMatrix().GetVnlMatrix());
+    }
+    std::cout << (modality == Modality::SPECT ? "SPECT" : "bright blood") << ": det A least squares " << det[0]
+              << ", symmetric " << det[1] << std::endl;
+    EXPECT_LT(det[0], det[1] - 0.03);
+    EXPECT_GT(det[1], 0.8);
+  }
+}
