@@ -14,6 +14,7 @@ set(DBM_GTESTS
   itkImageToTetrahedronDataFilterGTest.cxx
   itkPointSetTransformEstimationGTest.cxx
   itkSymmetricAffineICPRegistrationGTest.cxx
+  itkTensorMassStiffnessGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.
