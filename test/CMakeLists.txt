@@ -15,6 +15,7 @@ set(DBM_GTESTS
   itkPointSetTransformEstimationGTest.cxx
   itkSymmetricAffineICPRegistrationGTest.cxx
   itkTensorMassStiffnessGTest.cxx
+  itkTensorMassDeformableMeshFilterGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.

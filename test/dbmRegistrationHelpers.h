@@ -24,6 +24,7 @@
 #include "itkBoundaryPointSearch.h"
 #include "itkCardiacPhantomImageSource.h"
 #include "itkSymmetricAffineICPRegistration.h"
+#include "itkTetrahedralMeshTopology.h"
 
 #include <cmath>
 #include <map>
@@ -184,6 +185,20 @@ StartPose(const ModelType * model, const itk::CardiacPhantom * phantom, double d
   return pose;
 }
 
+inline RegistrationType::Pointer
+Register(const ModelType * model, const ImageType * image, Modality modality,
+         const RegistrationType::TransformType * start,
+         RegistrationType::CriterionType         criterion = RegistrationType::CriterionType::Symmetric)
+{
+  auto registration = RegistrationType::New();
+  registration->SetInput(model);
+  registration->SetImage(image);
+  registration->SetInitialTransform(start);
+  registration->SetCriterion(criterion);
+  Configure(registration->GetModifiableBoundarySearch(), modality, modality == Modality::SPECT ? 24.0 : 20.0);
+  registration->Update();
+  return registration;
+}
 } // namespace dbm_registration
 
 #endif

@@ -19,6 +19,7 @@
 #include "itkLeftVentricleModelSource.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
+#include "itkVentricularFunction.h"
 
 #include <gtest/gtest.h>
 
@@ -49,44 +50,10 @@ MeshVolume(const itk::BiomechanicalModel * model)
   return v;
 }
 
-// Cavity volume enclosed by the endocardial boundary triangles closed at the base by the centroid of the endocardial
-// rim: the cap fan lies in the base plane with the centroid, so only the endocardial triangles contribute.
 double
 CavityVolume(const itk::BiomechanicalModel * model)
 {
-  const itk::TetrahedralMeshTopology topology(model);
-  const auto                         p = itk::TetrahedralMeshTopology::GetPositions(model);
-  const int                          endo = static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV);
-  const int                          base = static_cast<int>(itk::SurfaceTagFlag::Base);
-  itk::BiomechanicalModel::PointType c;
-  c.Fill(0.0);
-  unsigned int rim = 0;
-  for (itk::IdentifierType v = 0; v < p.size(); ++v)
-  {
-    if ((model->GetSurfaceTag(v) & endo) && (model->GetSurfaceTag(v) & base))
-    {
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        c[d] += p[v][d];
-      }
-      ++rim;
-    }
-  }
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    c[d] /= rim;
-  }
-  double volume = 0.0;
-  for (const auto & tri : topology.GetBoundaryTriangles())
-  {
-    if ((model->GetSurfaceTag(tri[0]) & endo) && (model->GetSurfaceTag(tri[1]) & endo) &&
-        (model->GetSurfaceTag(tri[2]) & endo))
-    {
-      // The triangle faces out of the myocardium, i.e. into the cavity: its cone to c counts negatively.
-      volume -= TetrahedronGeometry::SignedVolume(c, p[tri[0]], p[tri[1]], p[tri[2]]);
-    }
-  }
-  return volume;
+  return itk::VentricularFunction::CavityVolume(model, itk::TetrahedralMeshTopology(model));
 }
 } // namespace
 

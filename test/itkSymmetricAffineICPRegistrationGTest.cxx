@@ -38,20 +38,6 @@ namespace
 {
 using namespace dbm_registration;
 
-RegistrationType::Pointer
-Register(const ModelType * model, const ImageType * image, Modality modality,
-         const RegistrationType::TransformType * start,
-         RegistrationType::CriterionType         criterion = RegistrationType::CriterionType::Symmetric)
-{
-  auto registration = RegistrationType::New();
-  registration->SetInput(model);
-  registration->SetImage(image);
-  registration->SetInitialTransform(start);
-  registration->SetCriterion(criterion);
-  Configure(registration->GetModifiableBoundarySearch(), modality, modality == Modality::SPECT ? 24.0 : 20.0);
-  registration->Update();
-  return registration;
-}
 } // namespace
 
 TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)

@@ -151,6 +151,12 @@ public:
   {
     return m_SurfaceVertices;
   }
+  /** Region label of each surface vertex (the smallest RegionLabel of its tetrahedra). */
+  const std::vector<int> &
+  GetSurfaceVertexRegions() const
+  {
+    return m_VertexRegion;
+  }
 
 protected:
   BoundaryPointSearch();

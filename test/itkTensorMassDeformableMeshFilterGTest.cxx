@@ -1,0 +1,247 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "dbmRegistrationHelpers.h"
+#include "dbmTestHelpers.h"
+#include "itkLeftVentricleModelSource.h"
+#include "itkTensorMassDeformableMeshFilter.h"
+#include "itkVentricularFunction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace
+{
+using namespace dbm_registration;
+using FilterType = itk::TensorMassDeformableMeshFilter<ImageType>;
+using Vector3 = FilterType::Vector3;
+
+struct Loaded
+{
+  itk::LeftVentricleModelSource::Pointer source;
+  std::vector<itk::IdentifierType>       base;
+  std::vector<Vector3>                   pressure;
+};
+
+// The generic model with its base fixed and a pressure p on the endocardium (consistent nodal loads).
+Loaded
+Load(double p)
+{
+  Loaded l;
+  l.source = itk::LeftVentricleModelSource::New();
+  l.source->SetNumberOfLongitudinalLayers(12);
+  l.source->SetNumberOfCircumferentialSectors(16);
+  l.source->SetNumberOfTransmuralLayers(2);
+  l.source->Update();
+  const ModelType *                  model = l.source->GetOutput();
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         x = itk::TetrahedralMeshTopology::GetPositions(model);
+  l.pressure.assign(x.size(), Vector3::Zero());
+  const int endo = static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV);
+  for (const auto & tri : topology.GetBoundaryTriangles())
+  {
+    if ((model->GetSurfaceTag(tri[0]) & endo) && (model->GetSurfaceTag(tri[1]) & endo) &&
+        (model->GetSurfaceTag(tri[2]) & endo))
+    {
+      Vector3 q[3];
+      for (unsigned int k = 0; k < 3; ++k)
+        q[k] = Vector3(x[tri[k]][0], x[tri[k]][1], x[tri[k]][2]);
+      const Vector3 n2 = (q[1] - q[0]).cross(q[2] - q[0]);
+      for (unsigned int k = 0; k < 3; ++k)
+        l.pressure[tri[k]] -= p * n2 / 6.0;
+    }
+  }
+  for (itk::IdentifierType v = 0; v < x.size(); ++v)
+    if (model->GetSurfaceTag(v) & static_cast<int>(itk::SurfaceTagFlag::Base))
+      l.base.push_back(v);
+  return l;
+}
+
+FilterType::Pointer
+Deform(const Loaded & l, FilterType::SolverModeType mode, bool preconditioning, double youngModulus, double forceScale)
+{
+  auto filter = FilterType::New();
+  filter->SetInput(l.source->GetOutput());
+  filter->SetFixedVertices(l.base);
+  std::vector<Vector3> forces = l.pressure;
+  for (auto & f : forces)
+    f *= forceScale;
+  filter->SetExternalForces(forces);
+  filter->SetMaterials({ FilterType::Material::Isotropic(youngModulus, 0.3) });
+  filter->SetSolverMode(mode);
+  filter->SetPreconditioning(preconditioning);
+  filter->SetMaximumNumberOfIterations(200000);
+  filter->SetConvergenceTolerance(1e-9);
+  filter->Update();
+  return filter;
+}
+
+double
+MaxDifference(const ModelType * a, const ModelType * b)
+{
+  double worst = 0.0;
+  for (itk::IdentifierType v = 0; v < a->GetNumberOfPoints(); ++v)
+    worst = std::max(worst, a->GetPoint(v).EuclideanDistanceTo(b->GetPoint(v)));
+  return worst;
+}
+} // namespace
+
+TEST(TensorMassDeformableMeshFilter, ExplicitSchemeConvergesToTheStaticSolution)
+{
+  const auto   l = Load(0.002);
+  auto         exact = Deform(l, FilterType::SolverModeType::Static, true, 1.0, 1.0);
+  auto         preconditioned = Deform(l, FilterType::SolverModeType::Explicit, true, 1.0, 1.0);
+  auto         plain = Deform(l, FilterType::SolverModeType::Explicit, false, 1.0, 1.0);
+  double       scale = 0.0;
+  const auto & d = exact->GetOutput()->GetPointArray("Displacement");
+  for (const double x : d.Values)
+    scale = std::max(scale, std::abs(x));
+  EXPECT_GT(scale, 0.1); // mm: a real deformation
+  EXPECT_LT(MaxDifference(exact->GetOutput(), preconditioned->GetOutput()), 1e-4 * scale);
+  EXPECT_LT(MaxDifference(exact->GetOutput(), plain->GetOutput()), 1e-4 * scale);
+  std::cout << "max displacement " << scale << " mm; explicit iterations: preconditioned "
+            << preconditioned->GetNumberOfIterations() << ", plain " << plain->GetNumberOfIterations() << std::endl;
+}
+
+TEST(TensorMassDeformableMeshFilter, PreconditioningMakesConvergenceIndependentOfStiffness)
+{
+  // The same deformation with a 100 times stiffer material (forces scaled alike). Preconditioned, the stable
+  // step and the number of iterations do not change; without preconditioning the stable step is the Courant
+  // limit, which shrinks as 1 / sqrt(E): 10 times here.
+  const auto   l = Load(0.002);
+  unsigned int iterations[2];
+  double       step[2][2];
+  for (const int pre : { 0, 1 })
+    for (const int stiff : { 0, 1 })
+    {
+      const double E = stiff ? 100.0 : 1.0;
+      auto         filter = Deform(l, FilterType::SolverModeType::Explicit, pre == 1, E, E);
+      step[pre][stiff] = filter->GetStableTimeStep();
+      if (pre == 1)
+        iterations[stiff] = filter->GetNumberOfIterations();
+    }
+  std::cout << "stable step, E = 1 / 100: preconditioned " << step[1][0] << " / " << step[1][1] << ", plain "
+            << step[0][0] << " / " << step[0][1] << "; preconditioned iterations " << iterations[0] << " / "
+            << iterations[1] << std::endl;
+  EXPECT_NEAR(step[1][1] / step[1][0], 1.0, 1e-6);
+  EXPECT_NEAR(step[0][0] / step[0][1], 10.0, 0.5);
+  EXPECT_LT(static_cast<double>(std::max(iterations[0], iterations[1])), 1.5 * std::min(iterations[0], iterations[1]));
+}
+
+TEST(TensorMassDeformableMeshFilter, FitsThePhantomAfterTheAffineRegistration)
+{
+  for (const Modality modality : { Modality::BrightBlood, Modality::BlackBlood, Modality::SPECT })
+  {
+    auto frame = Frame(modality);
+    auto source = itk::LeftVentricleModelSource::New();
+    source->Update();
+    const itk::CardiacPhantom * phantom = frame->GetModifiablePhantom();
+    auto                        registration = Register(
+      source->GetOutput(), frame->GetOutput(), modality, StartPose(source->GetOutput(), phantom, 10.0, 5.0, 1.0));
+    auto filter = FilterType::New();
+    filter->SetInput(registration->GetOutput());
+    filter->SetImage(frame->GetOutput());
+    filter->SetMaterials({ FilterType::Material::Isotropic(1.0, 0.3) });
+    Configure(filter->GetModifiableBoundarySearch(), modality, modality == Modality::SPECT ? 12.0 : 8.0);
+    filter->SetExternalWeight(0.03);
+    filter->SetDamping(1.0);
+    filter->SetMaximumNumberOfIterations(400);
+    filter->SetConvergenceTolerance(1e-3);
+    filter->Update();
+    const double before = MeanSurfaceDistance(registration->GetOutput(), phantom, 0.0);
+    const double after = MeanSurfaceDistance(filter->GetOutput(), phantom, 0.0);
+    const double volume =
+      itk::VentricularFunction::CavityVolume(filter->GetOutput(), itk::TetrahedralMeshTopology(filter->GetOutput()));
+    const double exact = phantom->GetCavityVolume(0.0);
+    std::cout << "modality " << static_cast<int>(modality) << ": mean surface distance " << before
+              << " mm after the affine, " << after << " mm after " << filter->GetNumberOfIterations()
+              << " steps; cavity " << volume / 1000 << " mL (exact " << exact / 1000 << ")" << std::endl;
+    EXPECT_LT(after, frame->GetSpacing()[0]);
+    EXPECT_NEAR(volume / exact, 1.0, 0.05);
+  }
+}
+
+TEST(TensorMassDeformableMeshFilter, RegionsThatDoNotSeeTheImageGetNoForce)
+{
+  auto frame = Frame(Modality::BrightBlood);
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  auto              registration = Register(source->GetOutput(),
+                               frame->GetOutput(),
+                               Modality::BrightBlood,
+                               StartPose(source->GetOutput(), frame->GetModifiablePhantom(), 0.0, 0.0, 1.0));
+  const ModelType * model = registration->GetOutput();
+  auto              filter = FilterType::New();
+  filter->SetInput(model);
+  filter->SetImage(frame->GetOutput());
+  Configure(filter->GetModifiableBoundarySearch(), Modality::BrightBlood, 8.0);
+  filter->SetMaximumNumberOfIterations(30);
+  // Region 17 (the apex) does not see the image: its vertices move only through elasticity.
+  filter->GetModifiableBoundarySearch()->SetRegionParameters(17, SearchType::RegionParameters{ 0.0, 1.0 });
+  filter->Update();
+  const auto & forces = filter->GetLastExternalForces();
+  const auto & surface = filter->GetModifiableBoundarySearch()->GetSurfaceVertices();
+  const auto & regions = filter->GetModifiableBoundarySearch()->GetSurfaceVertexRegions();
+  unsigned int apex = 0, pushed = 0;
+  for (itk::SizeValueType s = 0; s < surface.size(); ++s)
+  {
+    if (regions[s] == 17)
+    {
+      EXPECT_EQ(forces[surface[s]].norm(), 0.0);
+      ++apex;
+    }
+    pushed += forces[surface[s]].norm() > 0.0;
+  }
+  EXPECT_GT(apex, 0u);
+  EXPECT_GT(pushed, 100u);
+  // No region sees the image: nothing moves at all.
+  for (int r = 0; r <= 17; ++r)
+    filter->GetModifiableBoundarySearch()->SetRegionParameters(r, SearchType::RegionParameters{ 0.0, 1.0 });
+  filter->Modified();
+  filter->Update();
+  EXPECT_EQ(MaxDifference(filter->GetOutput(), model), 0.0);
+}
+
+TEST(TensorMassDeformableMeshFilter, BadInputAndDivergenceGiveClearErrors)
+{
+  const auto l = Load(0.002);
+  auto       filter = FilterType::New();
+  filter->SetInput(l.source->GetOutput());
+  filter->SetExternalForces(l.pressure);
+  filter->SetTimeStep(100.0);
+  std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("time step 100 exceeds the stable step"), std::string::npos) << text;
+  filter->SetTimeStep(0.0);
+  filter->SetSolverMode(FilterType::SolverModeType::Static);
+  text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("needs fixed vertices"), std::string::npos) << text;
+  // Forces far beyond what the material can take: a tetrahedron inverts, which is reported, not returned.
+  filter->SetSolverMode(FilterType::SolverModeType::Explicit);
+  std::vector<Vector3> huge = l.pressure;
+  for (auto & f : huge)
+    f *= 1e5;
+  filter->SetExternalForces(huge);
+  filter->SetMaximumNumberOfIterations(2000);
+  text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("diverged at step"), std::string::npos) << text;
+  EXPECT_NE(text.find("inverted"), std::string::npos) << text;
+  auto noImage = FilterType::New();
+  noImage->SetInput(l.source->GetOutput());
+  text = dbm_test::ExceptionText([&] { noImage->Update(); });
+  EXPECT_NE(text.find("an image (or fixed external forces) is needed"), std::string::npos) << text;
+}
