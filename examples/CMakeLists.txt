@@ -6,6 +6,7 @@ set(DBM_EXAMPLES
   GeneratePhantom
   RasterizeModel
   RegisterModel
+  DeformModel
   )
 foreach(example ${DBM_EXAMPLES})
   add_executable(${example} ${example}.cxx)

@@ -26,6 +26,9 @@
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkCardiacPhantomImageSource.h"
 #include "itkLeftVentricleModelSource.h"
+#include "itkSymmetricAffineICPRegistration.h"
+#include "itkTensorMassDeformableMeshFilter.h"
+#include "itkVentricularFunction.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
 #include "itkVoronoiLabelFill.h"
@@ -147,8 +150,68 @@ main(int argc, char * argv[])
     std::cout << "voronoi fill of 1-in-36 sparse tissue labels: " << 100 * fraction << " % of " << total
               << " voxels get their true tissue\n";
     ok = ok && fraction > 0.9;
-    std::cout << "written: " << outputDirectory
-              << "/{model.vtu,ed.nii.gz,es.nii.gz,sparse-labels.nii.gz,filled-labels.nii.gz}\n";
+    // 4. Fit the generic model to ED and ES: affine ICP from the phantom's axes, then local deformation.
+    double fitted[2] = { 0.0, 0.0 };
+    for (const int es : { 0, 1 })
+    {
+      const double phase = es ? phantom->GetEndSystolicPhase() : 0.0;
+      source->SetPhase(phase);
+      source->Update();
+      using RegistrationType = itk::SymmetricAffineICPRegistration<FrameType>;
+      using DeformType = itk::TensorMassDeformableMeshFilter<FrameType>;
+      using SearchType = RegistrationType::SearchType;
+      // Bright blood: the endocardium rises from myocardium into blood; the model's side is myocardium.
+      SearchType::SurfaceParameters endo, epi;
+      const double                  myocardium = source->GetTissueIntensity(itk::CardiacPhantom::Tissue::LVMyocardium);
+      const double                  blood = source->GetTissueIntensity(itk::CardiacPhantom::Tissue::LVCavity);
+      endo.GradientSign = +1;
+      endo.InsideMinimum = epi.InsideMinimum = 0.5 * myocardium;
+      endo.InsideMaximum = epi.InsideMaximum = 0.5 * (myocardium + blood);
+      endo.GradientThreshold = 100.0;
+      epi.GradientThreshold = 40.0;
+      endo.Extent = epi.Extent = 20.0;
+      auto registration = RegistrationType::New();
+      registration->SetInput(model);
+      registration->SetImage(source->GetOutput());
+      registration->SetInitialTransform(
+        RegistrationType::ComputeAxisAlignment(model, phantom->GetCenter(), phantom->GetLongAxis()));
+      registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
+      registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
+      auto deform = DeformType::New();
+      deform->SetInput(registration->GetOutput());
+      deform->SetImage(source->GetOutput());
+      endo.Extent = epi.Extent = 8.0;
+      deform->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
+      deform->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
+      // Soft, as the paper fits a generic model to a patient ("small Lame constants"): the weight is relative to
+      // the local stiffness.
+      deform->SetExternalWeight(0.1);
+      deform->SetDamping(1.0);
+      deform->SetMaximumNumberOfIterations(800);
+      auto fitWriter = itk::BiomechanicalModelFileWriter::New();
+      fitWriter->SetInput(deform->GetOutput());
+      fitWriter->SetFileName(outputDirectory + (es ? "/fitted-es.vtu" : "/fitted-ed.vtu"));
+      fitWriter->Write();
+      fitted[es] =
+        itk::VentricularFunction::CavityVolume(deform->GetOutput(), itk::TetrahedralMeshTopology(deform->GetOutput()));
+      const double exact = phantom->GetCavityVolume(phase);
+      std::cout << (es ? "ES" : "ED") << " fit: cavity " << fitted[es] / 1000 << " mL (exact " << exact / 1000
+                << " mL, error " << 100 * (fitted[es] / exact - 1) << " %), " << registration->GetTotalIterations()
+                << " ICP iterations, " << deform->GetNumberOfIterations() << " deformation steps\n";
+      if (!es)
+      {
+        ok = ok && std::abs(fitted[es] / exact - 1) < 0.05; // validated: ED within 5 %
+      }
+    }
+    // ES is fitted here directly from the generic model, whose wall cannot thicken under the affine stage; the
+    // paper tracks it from the ED fit instead (section 5, TemporalMeshTracker, still to come), so this EF is
+    // reported, not checked.
+    const double ef = (fitted[0] - fitted[1]) / fitted[0];
+    std::cout << "ejection fraction from the two independent fits: " << ef << " (exact "
+              << phantom->GetTrueEjectionFraction() << ")\n";
+    std::cout
+      << "written: " << outputDirectory
+      << "/{model.vtu,ed.nii.gz,es.nii.gz,sparse-labels.nii.gz,filled-labels.nii.gz,fitted-ed.vtu,fitted-es.vtu}\n";
   }
   catch (const itk::ExceptionObject & e)
   {

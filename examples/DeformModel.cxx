@@ -1,0 +1,185 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+// DeformModel: local deformation of a tetrahedral model (.vtu/.vtk, e.g. the output of RegisterModel) in a 3D
+// image with the tensor-mass deformable model of section 3.3; writes the fitted model with the per-vertex
+// "Displacement" array.
+
+#include "itkBiomechanicalModelFileReader.h"
+#include "itkBiomechanicalModelFileWriter.h"
+#include "itkTensorMassDeformableMeshFilter.h"
+
+#include "itkImageFileReader.h"
+
+#include <cstdlib>
+#include <iostream>
+
+namespace
+{
+using ImageType = itk::Image<float, 3>;
+using FilterType = itk::TensorMassDeformableMeshFilter<ImageType>;
+using SearchType = FilterType::SearchType;
+
+void
+Usage(const char * name)
+{
+  std::cout
+    << "Usage: " << name << " model.vtu image.nii.gz fitted.vtu [options]\n"
+    << "Boundary criterion (as RegisterModel): --modality bright|black|spect, --inside MIN MAX, --threshold T,\n"
+    << "  --extent E (mm, default 8)\n"
+    << "Mechanics:\n"
+    << "  --young E --poisson NU   isotropic material (default 1, 0.3; only ratios to the weight matter)\n"
+    << "  --weight W               external force weight relative to the local stiffness (default 0.03)\n"
+    << "  --damping D              damping (default 1)\n"
+    << "  --iterations N           maximum steps (default 400)\n"
+    << "  --tolerance T            stop when no vertex moves more than T mm in a step (default 0.001)\n"
+    << "  --no-preconditioning     plain explicit scheme under the Courant limit\n"
+    << "  --fix-base               keep the basal vertices at their rest position\n";
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  if (argc >= 2 && std::string(argv[1]) == "--help")
+  {
+    Usage(argv[0]);
+    return 0;
+  }
+  if (argc < 4)
+  {
+    Usage(argv[0]);
+    return 1;
+  }
+  auto                          filter = FilterType::New();
+  SearchType::SurfaceParameters endo, epi;
+  endo.Extent = epi.Extent = 8.0;
+  endo.GradientSign = +1;
+  double young = 1.0, poisson = 0.3;
+  bool   fixBase = false;
+  filter->SetExternalWeight(0.03);
+  filter->SetDamping(1.0);
+  filter->SetMaximumNumberOfIterations(400);
+  for (int i = 4; i < argc; ++i)
+  {
+    const std::string option = argv[i];
+    const auto        need = [&](int n) {
+      if (i + n >= argc)
+      {
+        std::cerr << "option " << option << " needs " << n << " value(s)\n";
+        std::exit(1);
+      }
+    };
+    if (option == "--modality")
+    {
+      need(1);
+      const std::string m = argv[++i];
+      endo.GradientSign = m == "bright" ? +1 : -1;
+      epi.GradientSign = m == "spect" ? -1 : 0;
+    }
+    else if (option == "--inside")
+    {
+      need(2);
+      endo.InsideMinimum = epi.InsideMinimum = std::atof(argv[++i]);
+      endo.InsideMaximum = epi.InsideMaximum = std::atof(argv[++i]);
+    }
+    else if (option == "--threshold")
+    {
+      need(1);
+      endo.GradientThreshold = epi.GradientThreshold = std::atof(argv[++i]);
+    }
+    else if (option == "--extent")
+    {
+      need(1);
+      endo.Extent = epi.Extent = std::atof(argv[++i]);
+    }
+    else if (option == "--young")
+    {
+      need(1);
+      young = std::atof(argv[++i]);
+    }
+    else if (option == "--poisson")
+    {
+      need(1);
+      poisson = std::atof(argv[++i]);
+    }
+    else if (option == "--weight")
+    {
+      need(1);
+      filter->SetExternalWeight(std::atof(argv[++i]));
+    }
+    else if (option == "--damping")
+    {
+      need(1);
+      filter->SetDamping(std::atof(argv[++i]));
+    }
+    else if (option == "--iterations")
+    {
+      need(1);
+      filter->SetMaximumNumberOfIterations(static_cast<unsigned int>(std::atoi(argv[++i])));
+    }
+    else if (option == "--tolerance")
+    {
+      need(1);
+      filter->SetConvergenceTolerance(std::atof(argv[++i]));
+    }
+    else if (option == "--no-preconditioning")
+      filter->PreconditioningOff();
+    else if (option == "--fix-base")
+      fixBase = true;
+    else
+    {
+      std::cerr << "unknown option " << option << " (see --help)\n";
+      return 1;
+    }
+  }
+  try
+  {
+    auto modelReader = itk::BiomechanicalModelFileReader::New();
+    modelReader->SetFileName(argv[1]);
+    modelReader->Update();
+    auto imageReader = itk::ImageFileReader<ImageType>::New();
+    imageReader->SetFileName(argv[2]);
+    imageReader->Update();
+    filter->SetInput(modelReader->GetOutput());
+    filter->SetImage(imageReader->GetOutput());
+    filter->SetMaterials({ FilterType::Material::Isotropic(young, poisson) });
+    filter->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
+    filter->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
+    if (fixBase)
+    {
+      std::vector<itk::IdentifierType> base;
+      for (itk::IdentifierType v = 0; v < modelReader->GetOutput()->GetNumberOfPoints(); ++v)
+        if (modelReader->GetOutput()->GetSurfaceTag(v) & static_cast<int>(itk::SurfaceTagFlag::Base))
+          base.push_back(v);
+      filter->SetFixedVertices(base);
+    }
+    filter->Update();
+    auto writer = itk::BiomechanicalModelFileWriter::New();
+    writer->SetInput(filter->GetOutput());
+    writer->SetFileName(argv[3]);
+    writer->Write();
+    std::cout << "written " << argv[3] << " after " << filter->GetNumberOfIterations() << " steps (last largest motion "
+              << filter->GetLastMaximumMotion() << " mm)\n";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    std::cerr << "error: " << e.GetDescription() << std::endl;
+    return 1;
+  }
+  return 0;
+}
