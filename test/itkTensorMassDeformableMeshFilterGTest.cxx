@@ -140,6 +140,11 @@ TEST(TensorMassDeformableMeshFilter, PreconditioningMakesConvergenceIndependentO
             << iterations[1] << std::endl;
   EXPECT_NEAR(step[1][1] / step[1][0], 1.0, 1e-6);
   EXPECT_NEAR(step[0][0] / step[0][1], 10.0, 0.5);
+  // The exact bound of the plain scheme and the paper's Courant estimate l sqrt(rho / (lambda + 2 mu)) agree
+  // to within the estimate's constant factor.
+  auto plain = Deform(l, FilterType::SolverModeType::Explicit, false, 1.0, 1.0);
+  EXPECT_GT(plain->GetStableTimeStep(), 0.2 * plain->GetCourantTimeStep());
+  EXPECT_LT(plain->GetStableTimeStep(), 5.0 * plain->GetCourantTimeStep());
   EXPECT_LT(static_cast<double>(std::max(iterations[0], iterations[1])), 1.5 * std::min(iterations[0], iterations[1]));
 }
 

@@ -51,7 +51,8 @@ namespace itk
  * model's FibreDirection per tetrahedron, and per RegionLabel a scale of the internal and external energies.
  * Fixed vertices (SetFixedVertices) keep their rest position.
  *
- * Stops when the largest vertex motion in a step falls below ConvergenceTolerance (mm) or after
+ * Stops when the largest vertex motion in a step falls below ConvergenceTolerance (mm), and the mean below
+ * MeanConvergenceTolerance if set, or after
  * MaximumNumberOfIterations; IterationEvent after every step. It never returns an inverted or non-finite
  * model: a step that inverts a tetrahedron or produces a non-finite coordinate throws, naming the step, the
  * tetrahedron or vertex and the value.
@@ -157,12 +158,18 @@ public:
   itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
   itkSetMacro(ConvergenceTolerance, double);
   itkGetConstMacro(ConvergenceTolerance, double);
+  /** Also required for convergence: the mean vertex motion in a step below this (mm; default 0 = unused). */
+  itkSetMacro(MeanConvergenceTolerance, double);
+  itkGetConstMacro(MeanConvergenceTolerance, double);
   /** Re-run the boundary search every this many steps (default 1). */
   itkSetMacro(SearchInterval, unsigned int);
   itkGetConstMacro(SearchInterval, unsigned int);
 
   /** The stable time step of the last run (Courant limit, or 2 / sqrt(max eigenvalue) preconditioned). */
   itkGetConstMacro(StableTimeStep, double);
+  /** The paper's Courant estimate l sqrt(rho / (lambda + 2 mu)) of the last run (shortest edge, stiffest
+   * material), for comparison with the StableTimeStep of the unpreconditioned scheme. */
+  itkGetConstMacro(CourantTimeStep, double);
   itkGetConstMacro(NumberOfIterations, unsigned int);
   itkGetConstMacro(LastMaximumMotion, double);
   /** External forces applied at the last step (per vertex). */
@@ -200,6 +207,8 @@ private:
   double                            m_ConvergenceTolerance{ 1e-3 };
   unsigned int                      m_SearchInterval{ 1 };
   double                            m_StableTimeStep{ 0.0 };
+  double                            m_CourantTimeStep{ 0.0 };
+  double                            m_MeanConvergenceTolerance{ 0.0 };
   unsigned int                      m_NumberOfIterations{ 0 };
   double                            m_LastMaximumMotion{ 0.0 };
   std::vector<Vector3>              m_LastForces;

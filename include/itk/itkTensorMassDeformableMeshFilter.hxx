@@ -23,6 +23,7 @@
 #include "itkTetrahedronGeometry.h"
 
 #include <cmath>
+#include <limits>
 
 namespace itk
 {
@@ -221,6 +222,19 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
       inverseMass[v] = m_Preconditioning ? Matrix3(K.Vertex[v].inverse()) : Matrix3(Matrix3::Identity() / mass[v]);
     }
   }
+  // The paper's Courant estimate: shortest edge, stiffest material.
+  {
+    double shortest = std::numeric_limits<double>::max(), stiffest = 0.0;
+    for (const auto & e : topology.GetEdges())
+    {
+      shortest = std::min(shortest, rest[e.first].EuclideanDistanceTo(rest[e.second]));
+    }
+    for (const auto & m : materials)
+    {
+      stiffest = std::max(stiffest, m.Scale * (m.Lambda + 2.0 * std::max(m.MuTransverse, m.MuLongitudinal)));
+    }
+    m_CourantTimeStep = shortest * std::sqrt(m_Density / stiffest);
+  }
   // Stable step of the symplectic Euler scheme: 2 / sqrt(largest eigenvalue of M^-1 K), by power iteration.
   {
     std::vector<Vector3> q(n), f;
@@ -268,7 +282,7 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
       u[v] = x[v] - x0[v];
     }
     TensorMassStiffness::Force(topology, K, u, internal);
-    double motion = 0.0;
+    double motion = 0.0, total = 0.0;
     for (SizeValueType v = 0; v < n; ++v)
     {
       if (isFixed[v])
@@ -280,6 +294,7 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
       const Vector3 delta = dt * velocity[v];
       x[v] += delta;
       motion = std::max(motion, delta.norm());
+      total += delta.norm();
       if (!x[v].allFinite())
       {
         itkExceptionMacro("diverged at step " << step << ": vertex " << v << " has a non-finite coordinate");
@@ -298,7 +313,8 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
     ++m_NumberOfIterations;
     m_LastMaximumMotion = motion;
     this->InvokeEvent(IterationEvent());
-    if (step > 2 && motion < m_ConvergenceTolerance)
+    if (step > 2 && motion < m_ConvergenceTolerance &&
+        (m_MeanConvergenceTolerance <= 0.0 || total / n < m_MeanConvergenceTolerance))
     {
       break;
     }
