@@ -19,6 +19,7 @@
 // image with the tensor-mass deformable model of section 3.3; writes the fitted model with the per-vertex
 // "Displacement" array.
 
+#include "dbmBoundaryOptions.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkTensorMassDeformableMeshFilter.h"
@@ -37,18 +38,16 @@ using SearchType = FilterType::SearchType;
 void
 Usage(const char * name)
 {
-  std::cout
-    << "Usage: " << name << " model.vtu image.nii.gz fitted.vtu [options]\n"
-    << "Boundary criterion (as RegisterModel): --modality bright|black|spect, --inside MIN MAX, --threshold T,\n"
-    << "  --extent E (mm, default 8)\n"
-    << "Mechanics:\n"
-    << "  --young E --poisson NU   isotropic material (default 1, 0.3; only ratios to the weight matter)\n"
-    << "  --weight W               external force weight relative to the local stiffness (default 0.03)\n"
-    << "  --damping D              damping (default 1)\n"
-    << "  --iterations N           maximum steps (default 400)\n"
-    << "  --tolerance T            stop when no vertex moves more than T mm in a step (default 0.001)\n"
-    << "  --no-preconditioning     plain explicit scheme under the Courant limit\n"
-    << "  --fix-base               keep the basal vertices at their rest position\n";
+  std::cout << "Usage: " << name << " model.vtu image.nii.gz fitted.vtu [options]\n"
+            << dbm_example::BoundaryOptionsHelp << "  (default extent 8 mm)\n"
+            << "Mechanics:\n"
+            << "  --young E --poisson NU   isotropic material (default 1, 0.3; only ratios to the weight matter)\n"
+            << "  --weight W               external force weight relative to the local stiffness (default 0.03)\n"
+            << "  --damping D              damping (default 1)\n"
+            << "  --iterations N           maximum steps (default 400)\n"
+            << "  --tolerance T            stop when no vertex moves more than T mm in a step (default 0.001)\n"
+            << "  --no-preconditioning     plain explicit scheme under the Courant limit\n"
+            << "  --fix-base               keep the basal vertices at their rest position\n";
 }
 } // namespace
 
@@ -84,30 +83,11 @@ main(int argc, char * argv[])
         std::exit(1);
       }
     };
-    if (option == "--modality")
+    if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
     {
-      need(1);
-      const std::string m = argv[++i];
-      endo.GradientSign = m == "bright" ? +1 : -1;
-      epi.GradientSign = m == "spect" ? -1 : 0;
+      continue;
     }
-    else if (option == "--inside")
-    {
-      need(2);
-      endo.InsideMinimum = epi.InsideMinimum = std::atof(argv[++i]);
-      endo.InsideMaximum = epi.InsideMaximum = std::atof(argv[++i]);
-    }
-    else if (option == "--threshold")
-    {
-      need(1);
-      endo.GradientThreshold = epi.GradientThreshold = std::atof(argv[++i]);
-    }
-    else if (option == "--extent")
-    {
-      need(1);
-      endo.Extent = epi.Extent = std::atof(argv[++i]);
-    }
-    else if (option == "--young")
+    if (option == "--young")
     {
       need(1);
       young = std::atof(argv[++i]);

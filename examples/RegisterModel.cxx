@@ -18,6 +18,7 @@
 // RegisterModel: rigid -> similarity -> affine registration of a tetrahedral model (.vtu/.vtk) to a 3D image
 // with the symmetric ICP of section 3.2; writes the transformed model and the transform (ITK .tfm file).
 
+#include "dbmBoundaryOptions.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkSymmetricAffineICPRegistration.h"
@@ -40,12 +41,7 @@ Usage(const char * name)
 {
   std::cout
     << "Usage: " << name << " model.vtu image.nii.gz registered.vtu transform.tfm [options]\n"
-    << "Boundary criterion (section 3.1), for the endocardium and the epicardium:\n"
-    << "  --modality M          bright (bright-blood MR, default), black (black-blood MR) or spect: sets the\n"
-    << "                        expected gradient signs (the endocardium rises into bright blood, falls otherwise)\n"
-    << "  --inside MIN MAX      intensity range of the myocardium (on the model's side of a boundary); default: any\n"
-    << "  --threshold T         minimum |gradient| along the normal, intensity per mm (default 0)\n"
-    << "  --extent E            search distance along the normals, mm (default 20)\n"
+    << dbm_example::BoundaryOptionsHelp << "  (default extent 20 mm)\n"
     << "Registration:\n"
     << "  --criterion C         symmetric (default) or leastsquares\n"
     << "  --final-stage S       rigid, similarity or affine (default)\n"
@@ -85,35 +81,11 @@ main(int argc, char * argv[])
         std::exit(1);
       }
     };
-    if (option == "--modality")
+    if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
     {
-      need(1);
-      const std::string m = argv[++i];
-      endo.GradientSign = m == "bright" ? +1 : -1;
-      epi.GradientSign = m == "spect" ? -1 : 0;
-      if (m != "bright" && m != "black" && m != "spect")
-      {
-        std::cerr << "unknown modality '" << m << "' (bright, black, spect)\n";
-        return 1;
-      }
+      continue;
     }
-    else if (option == "--inside")
-    {
-      need(2);
-      endo.InsideMinimum = epi.InsideMinimum = std::atof(argv[++i]);
-      endo.InsideMaximum = epi.InsideMaximum = std::atof(argv[++i]);
-    }
-    else if (option == "--threshold")
-    {
-      need(1);
-      endo.GradientThreshold = epi.GradientThreshold = std::atof(argv[++i]);
-    }
-    else if (option == "--extent")
-    {
-      need(1);
-      endo.Extent = epi.Extent = std::atof(argv[++i]);
-    }
-    else if (option == "--criterion")
+    if (option == "--criterion")
     {
       need(1);
       const std::string c = argv[++i];

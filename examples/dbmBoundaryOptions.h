@@ -1,0 +1,89 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef dbmBoundaryOptions_h
+#define dbmBoundaryOptions_h
+
+// Command-line options of the boundary criterion (section 3.1) shared by RegisterModel and DeformModel.
+
+#include "itkBoundaryPointSearch.h"
+
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+namespace dbm_example
+{
+constexpr const char * BoundaryOptionsHelp =
+  "Boundary criterion (section 3.1), for the endocardium and the epicardium:\n"
+  "  --modality M          bright (bright-blood MR, default), black (black-blood MR) or spect: sets the\n"
+  "                        expected gradient signs (the endocardium rises into bright blood, falls otherwise)\n"
+  "  --inside MIN MAX      intensity range of the myocardium (on the model's side of a boundary); default: any\n"
+  "  --threshold T         minimum |gradient| along the normal, intensity per mm (default 0)\n"
+  "  --extent E            search distance along the normals, mm\n";
+
+/** If argv[i] is a boundary-criterion option, applies it to both surfaces, advances i past its values and
+ * returns true; exits with a message when values are missing or wrong. */
+template <typename TParameters>
+bool
+ParseBoundaryOption(int argc, char * argv[], int & i, TParameters & endo, TParameters & epi)
+{
+  const std::string option = argv[i];
+  const auto        need = [&](int n) {
+    if (i + n >= argc)
+    {
+      std::cerr << "option " << option << " needs " << n << " value(s)\n";
+      std::exit(1);
+    }
+  };
+  if (option == "--modality")
+  {
+    need(1);
+    const std::string m = argv[++i];
+    if (m != "bright" && m != "black" && m != "spect")
+    {
+      std::cerr << "unknown modality '" << m << "' (bright, black, spect)\n";
+      std::exit(1);
+    }
+    endo.GradientSign = m == "bright" ? +1 : -1;
+    epi.GradientSign = m == "spect" ? -1 : 0;
+  }
+  else if (option == "--inside")
+  {
+    need(2);
+    endo.InsideMinimum = epi.InsideMinimum = std::atof(argv[++i]);
+    endo.InsideMaximum = epi.InsideMaximum = std::atof(argv[++i]);
+  }
+  else if (option == "--threshold")
+  {
+    need(1);
+    endo.GradientThreshold = epi.GradientThreshold = std::atof(argv[++i]);
+  }
+  else if (option == "--extent")
+  {
+    need(1);
+    endo.Extent = epi.Extent = std::atof(argv[++i]);
+  }
+  else
+  {
+    return false;
+  }
+  return true;
+}
+} // namespace dbm_example
+
+#endif
