@@ -19,7 +19,7 @@
 // image with the tensor-mass deformable model of section 3.3; writes the fitted model with the per-vertex
 // "Displacement" array.
 
-#include "dbmBoundaryOptions.h"
+#include "dbmExampleOptions.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkTensorMassDeformableMeshFilter.h"
@@ -76,13 +76,7 @@ main(int argc, char * argv[])
   for (int i = 4; i < argc; ++i)
   {
     const std::string option = argv[i];
-    const auto        need = [&](int n) {
-      if (i + n >= argc)
-      {
-        std::cerr << "option " << option << " needs " << n << " value(s)\n";
-        std::exit(1);
-      }
-    };
+    const auto        need = [&](int n) { dbm_example::RequireValues(argc, argv, i, n); };
     if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
     {
       continue;

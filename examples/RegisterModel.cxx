@@ -18,7 +18,7 @@
 // RegisterModel: rigid -> similarity -> affine registration of a tetrahedral model (.vtu/.vtk) to a 3D image
 // with the symmetric ICP of section 3.2; writes the transformed model and the transform (ITK .tfm file).
 
-#include "dbmBoundaryOptions.h"
+#include "dbmExampleOptions.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkSymmetricAffineICPRegistration.h"
@@ -74,13 +74,7 @@ main(int argc, char * argv[])
   for (int i = 5; i < argc; ++i)
   {
     const std::string option = argv[i];
-    const auto        need = [&](int n) {
-      if (i + n >= argc)
-      {
-        std::cerr << "option " << option << " needs " << n << " value(s)\n";
-        std::exit(1);
-      }
-    };
+    const auto        need = [&](int n) { dbm_example::RequireValues(argc, argv, i, n); };
     if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
     {
       continue;

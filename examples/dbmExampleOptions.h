@@ -15,10 +15,11 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef dbmBoundaryOptions_h
-#define dbmBoundaryOptions_h
+#ifndef dbmExampleOptions_h
+#define dbmExampleOptions_h
 
-// Command-line options of the boundary criterion (section 3.1) shared by RegisterModel and DeformModel.
+// Command-line helpers shared by the examples: value checks, and the boundary-criterion options (section 3.1)
+// of RegisterModel and DeformModel.
 
 #include "itkBoundaryPointSearch.h"
 
@@ -28,6 +29,17 @@
 
 namespace dbm_example
 {
+/** Exits with a message unless option argv[i] is followed by n values. */
+inline void
+RequireValues(int argc, char * argv[], int i, int n)
+{
+  if (i + n >= argc)
+  {
+    std::cerr << "option " << argv[i] << " needs " << n << " value(s)\n";
+    std::exit(1);
+  }
+}
+
 constexpr const char * BoundaryOptionsHelp =
   "Boundary criterion (section 3.1), for the endocardium and the epicardium:\n"
   "  --modality M          bright (bright-blood MR, default), black (black-blood MR) or spect: sets the\n"
@@ -43,13 +55,7 @@ bool
 ParseBoundaryOption(int argc, char * argv[], int & i, TParameters & endo, TParameters & epi)
 {
   const std::string option = argv[i];
-  const auto        need = [&](int n) {
-    if (i + n >= argc)
-    {
-      std::cerr << "option " << option << " needs " << n << " value(s)\n";
-      std::exit(1);
-    }
-  };
+  const auto        need = [&](int n) { RequireValues(argc, argv, i, n); };
   if (option == "--modality")
   {
     need(1);
