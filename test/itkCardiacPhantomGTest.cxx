@@ -355,11 +355,17 @@ TEST(CardiacPhantomImageSource, NoiseIsDeterministicStreamableAndHasTheSetLevel)
   EXPECT_NEAR(sum / count, 0.0, 4.0 * sigma / std::sqrt(count));
   EXPECT_NEAR(std::sqrt(sum2 / count), sigma, 0.02 * sigma);
 
-  // Rician noise on a zero-mean background is biased upwards: its mean is sigma sqrt(pi / 2) on pure noise.
+  // Rician noise: the magnitude M of the signal A plus complex Gaussian noise has E[M^2] = A^2 + 2 sigma^2
+  // exactly, whatever A, so the mean of M^2 - A^2 over all voxels is 2 sigma^2.
   auto rician = make(9, FrameSourceType::NoiseType::Rician);
-  rician->GetModifiablePhantom()->SetEjectionFraction(0.55);
   rician->Update();
-  EXPECT_GT(rician->GetOutput()->GetPixel({ { 0, 0, 0 } }), 0.0f);
+  itk::ImageRegionConstIterator<FrameType> r(rician->GetOutput(), region);
+  double                                   excess = 0.0;
+  for (c.GoToBegin(); !c.IsAtEnd(); ++c, ++r)
+  {
+    excess += (static_cast<double>(r.Get()) * r.Get() - static_cast<double>(c.Get()) * c.Get()) / count;
+  }
+  EXPECT_NEAR(excess, 2.0 * sigma * sigma, 0.03 * 2.0 * sigma * sigma);
 }
 
 TEST(CardiacPhantomImageSource, SequenceFramesEqualSingleFrames)
