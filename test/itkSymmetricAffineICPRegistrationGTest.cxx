@@ -33,36 +33,68 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 
 namespace
 {
 using namespace dbm_registration;
 
-} // namespace
-
-TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
+// A rising step of 700 at |x|_inf = edge (mm), smooth over 0.7 mm, on a 1 mm grid, with Gaussian noise.
+ImageType::Pointer
+StepImage(double edge, double noise = 0.0, unsigned int seed = 1)
 {
-  // A cube model of half-width 15 mm centred at 0 in an image with a rising step at |x|_inf = 18 mm: on the
-  // face centres the normals are axis-aligned and the boundary is 3 mm outward.
-  auto model = dbm_test::CubeBlock(3, 10.0, false, -15.0);
-  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
-  {
-    model->SetSurfaceTag(v, static_cast<int>(itk::SurfaceTagFlag::Epicardium));
-  }
   auto image = ImageType::New();
   image->SetRegions(itk::Size<3>{ { 60, 60, 60 } });
   ImageType::PointType origin;
   origin.Fill(-29.5);
   image->SetOrigin(origin);
   image->Allocate();
+  std::mt19937                                 rng(seed);
+  std::normal_distribution<double>             gauss(0.0, noise > 0.0 ? noise : 1.0);
   itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
     ImageType::PointType p;
     image->TransformIndexToPhysicalPoint(it.GetIndex(), p);
     const double r = std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
-    it.Set(static_cast<float>(100.0 + 700.0 / (1.0 + std::exp(-(r - 18.0) / 0.7))));
+    it.Set(static_cast<float>(100.0 + 700.0 / (1.0 + std::exp(-(r - edge) / 0.7)) + (noise > 0.0 ? gauss(rng) : 0.0)));
   }
+  return image;
+}
+
+// A cube model of half-width 15 mm (n^3 cells) centred at 0, every vertex tagged epicardium.
+ModelType::Pointer
+CubeModel(unsigned int n)
+{
+  auto model = dbm_test::CubeBlock(n, 30.0 / n, false, -15.0);
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    model->SetSurfaceTag(v, static_cast<int>(itk::SurfaceTagFlag::Epicardium));
+  }
+  return model;
+}
+
+// Vertices inside a face (axis-aligned normal), away from edges and corners.
+bool
+FaceCentre(const ModelType::PointType & p)
+{
+  int onFace = 0, nearEdge = 0;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    onFace += std::abs(std::abs(p[d]) - 15.0) < 1e-9;
+    nearEdge += std::abs(std::abs(p[d]) - 15.0) < 5.0;
+  }
+  return onFace == 1 && nearEdge == 1;
+}
+} // namespace
+
+TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
+{
+  // A cube model of half-width 15 mm centred at 0 in an image with a rising step at |x|_inf = 18 mm: on the
+  // face centres the normals are axis-aligned and the boundary is 3 mm outward.
+  auto                               model = CubeModel(3);
+  auto                               image = StepImage(18.0);
+  ImageType::PointType               origin = image->GetOrigin();
   const itk::TetrahedralMeshTopology topology(model);
   const auto                         positions = itk::TetrahedralMeshTopology::GetPositions(model);
   const auto                         normals = topology.ComputeVertexNormals(positions);
@@ -90,8 +122,9 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
     if (!faceCentre(v))
       continue;
     ASSERT_TRUE(matches[s].Found) << "vertex " << v;
-    EXPECT_NEAR(matches[s].Distance, 3.0, 0.25 + 1e-9) << "vertex " << v; // half the profile step
-    EXPECT_NEAR(matches[s].Point.EuclideanDistanceTo(positions[v] + normals[v] * 3.0), 0.0, 0.25 + 1e-9);
+    // Located between the profile's samples (step 0.5 mm) to a small fraction of a sample.
+    EXPECT_NEAR(matches[s].Distance, 3.0, 0.02) << "vertex " << v;
+    EXPECT_NEAR(matches[s].Point.EuclideanDistanceTo(positions[v] + normals[v] * 3.0), 0.0, 0.02);
     ++checked;
   }
   EXPECT_EQ(checked, 6u * 4u); // 2 x 2 interior vertices per face
@@ -124,6 +157,68 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
   matches = search->Search(positions, normals);
   for (const auto & m : matches)
     EXPECT_FALSE(m.Found);
+}
+
+TEST(BoundaryPointSearch, LocatesEdgesBetweenSamplesAndIgnoresNoise)
+{
+  auto                               model = CubeModel(15);
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         positions = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                         normals = topology.ComputeVertexNormals(positions);
+  SearchType::SurfaceParameters      p;
+  p.Extent = 8.0;
+  p.GradientSign = +1;
+  p.InsideMinimum = 0;
+  p.InsideMaximum = 450;
+  p.GradientThreshold = 100;
+  // Edges that fall between samples: the error is a small fraction of the 0.5 mm step.
+  for (const double offset : { 2.1, 3.25, -1.6 })
+  {
+    auto search = SearchType::New();
+    search->SetImage(StepImage(15.0 + offset));
+    search->SetModel(model, topology);
+    search->SetSurfaceParameters(Surface::Epicardium, p);
+    const auto   matches = search->Search(positions, normals);
+    double       worst = 0.0;
+    unsigned int checked = 0;
+    for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      if (!FaceCentre(positions[search->GetSurfaceVertices()[s]]))
+        continue;
+      ASSERT_TRUE(matches[s].Found);
+      worst = std::max(worst, std::abs(matches[s].Distance - offset));
+      ++checked;
+    }
+    EXPECT_GT(checked, 100u);
+    EXPECT_LT(worst, 0.03) << "edge at " << offset << " mm";
+  }
+  // Noise of standard deviation 60 (SNR 12 for the step of 700): without smoothing the derivative of the noise
+  // makes edges that the nearest-first rule takes; smoothed at half the spacing, the matches stay on the edge.
+  auto   image = StepImage(18.0, 60.0, 5);
+  double outliers[2] = { 0, 0 }, total = 0;
+  for (const int smooth : { 0, 1 })
+  {
+    auto search = SearchType::New();
+    search->SetImage(image);
+    search->SetModel(model, topology);
+    search->SetSurfaceParameters(Surface::Epicardium, p);
+    if (!smooth)
+      search->SetProfileSmoothing(0.0);
+    EXPECT_DOUBLE_EQ(search->GetEffectiveProfileSmoothing(), smooth ? 0.5 : 0.0);
+    const auto matches = search->Search(positions, normals);
+    total = 0;
+    for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      if (!FaceCentre(positions[search->GetSurfaceVertices()[s]]))
+        continue;
+      ++total;
+      outliers[smooth] += !matches[s].Found || std::abs(matches[s].Distance - 3.0) > 1.0;
+    }
+  }
+  std::cout << "matches more than 1 mm off or missing: " << outliers[0] << " of " << total << " unsmoothed, "
+            << outliers[1] << " smoothed" << std::endl;
+  EXPECT_LT(outliers[1], 0.02 * total);
+  EXPECT_GT(outliers[0], 5 * outliers[1]);
 }
 
 TEST(SymmetricAffineICPRegistration, RecoversAKnownMotionOfAnImageMadeFromTheModel)

@@ -39,7 +39,9 @@ namespace itk
  * expected sign whose magnitude reaches the gradient threshold, and the intensity on the model's side of it
  * (at s - InsideOffset) lies in the expected range: the "region" criterion of the paper, which tells the
  * endocardium (myocardium inside, blood beyond) from other edges. The match is the candidate nearest to the
- * vertex. Samples outside the image end the profile; a vertex without a candidate contributes nothing.
+ * vertex, located between samples at the vertex of the parabola through the derivative around it (so that
+ * distances are not quantised to ProfileStep and the forces they drive vary continuously). Samples outside the
+ * image end the profile; a vertex without a candidate contributes nothing.
  *
  * Parameters depend on the kind of surface, read from the model's SurfaceTag (LV endocardium, RV
  * endocardium, epicardium, base, untagged), since the profile across the endocardium and across the
@@ -132,6 +134,14 @@ public:
   /** Sampling step along the profile, mm (default 0.5). */
   itkSetMacro(ProfileStep, double);
   itkGetConstMacro(ProfileStep, double);
+  /** Standard deviation (mm) of the Gaussian that smooths each profile before its derivative is taken, so that
+   * image noise does not make edges; negative (default) means automatic: half the image's smallest spacing
+   * (the interpolated profile is already smooth at that scale, noise is not), 0 means none. */
+  itkSetMacro(ProfileSmoothing, double);
+  itkGetConstMacro(ProfileSmoothing, double);
+  /** The smoothing used for the current image (mm). */
+  double
+  GetEffectiveProfileSmoothing() const;
   /** Distance from a candidate at which the model-side intensity is read, mm (default 1.5). */
   itkSetMacro(InsideOffset, double);
   itkGetConstMacro(InsideOffset, double);
@@ -142,9 +152,16 @@ public:
   SetModel(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology);
 
   /** Matches for the surface vertices at the given positions (indexed by vertex id) with the given outward
-   * normals; the result is indexed like GetSurfaceVertices(). */
+   * normals; the result is indexed like GetSurfaceVertices(). extentScale multiplies ExtentScale for this call
+   * (the coarse-to-fine schedule of a stage), so that a search does not change the object's state. */
   std::vector<Match>
-  Search(const std::vector<PointType> & positions, const std::vector<VectorType> & normals) const;
+  Search(const std::vector<PointType> & positions, const std::vector<VectorType> & normals,
+         double extentScale = 1.0) const;
+
+  /** The largest weight a match of the current model can have (surface and region weights of the surfaces and
+   * regions that search): a bound for the stiffness of the external forces. */
+  double
+  GetMaximumWeight() const;
 
   const std::vector<IdentifierType> &
   GetSurfaceVertices() const
@@ -171,6 +188,8 @@ private:
   std::map<int, RegionParameters>                                     m_Regions;
   double                                                              m_ExtentScale{ 1.0 };
   double                                                              m_ProfileStep{ 0.5 };
+  double                                                              m_ProfileSmoothing{ -1.0 };
+  double                                                              m_AutomaticSmoothingFactor{ 0.5 };
   double                                                              m_InsideOffset{ 1.5 };
   std::vector<IdentifierType>                                         m_SurfaceVertices;
   std::vector<unsigned int>                                           m_VertexSurface;

@@ -86,8 +86,8 @@ BoundaryPointSearch<TImage>::SetModel(const BiomechanicalModel * model, const Te
 
 template <typename TImage>
 auto
-BoundaryPointSearch<TImage>::Search(const std::vector<PointType> &  positions,
-                                    const std::vector<VectorType> & normals) const -> std::vector<Match>
+BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, const std::vector<VectorType> & normals,
+                                    double callExtentScale) const -> std::vector<Match>
 {
   if (!m_Image)
   {
@@ -97,11 +97,29 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> &  positions,
   {
     itkExceptionMacro("profile step " << m_ProfileStep << " must be positive");
   }
+  // The profile's smoothing kernel (normalised Gaussian on the samples), the same for every vertex.
+  const double        sigma = this->GetEffectiveProfileSmoothing();
+  const int           kernelRadius = sigma > 0.0 ? static_cast<int>(std::ceil(3.0 * sigma / m_ProfileStep)) : 0;
+  std::vector<double> kernel(2 * kernelRadius + 1, 1.0);
+  if (kernelRadius > 0)
+  {
+    double total = 0.0;
+    for (int j = -kernelRadius; j <= kernelRadius; ++j)
+    {
+      const double x = j * m_ProfileStep / sigma;
+      kernel[j + kernelRadius] = std::exp(-0.5 * x * x);
+      total += kernel[j + kernelRadius];
+    }
+    for (auto & w : kernel)
+    {
+      w /= total;
+    }
+  }
   std::vector<Match> matches(m_SurfaceVertices.size());
   const auto         search = [&](SizeValueType s) {
     const IdentifierType      v = m_SurfaceVertices[s];
     const SurfaceParameters & p = m_Surface[m_VertexSurface[s]];
-    double                    extentScale = m_ExtentScale, weight = p.Weight;
+    double                    extentScale = m_ExtentScale * callExtentScale, weight = p.Weight;
     const auto                region = m_Regions.find(m_VertexRegion[s]);
     if (region != m_Regions.end())
     {
@@ -114,18 +132,35 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> &  positions,
       return;
     }
     const int n = static_cast<int>(std::floor(extent / m_ProfileStep));
-    // Samples from s = -(n + k) h to (n + k) h: k extra on each side for the derivative and the inside offset.
-    const int           margin = 2 + static_cast<int>(std::ceil(m_InsideOffset / m_ProfileStep));
+    // Samples from s = -(n + k) h to (n + k) h: k extra on each side for the derivative, the inside offset and
+    // the smoothing kernel.
+    const int           margin = 2 + static_cast<int>(std::ceil(m_InsideOffset / m_ProfileStep)) + kernelRadius;
     const int           count = 2 * (n + margin) + 1;
-    std::vector<double> profile(count);
-    std::vector<char>   valid(count, 0);
+    std::vector<double> raw(count), profile(count);
+    std::vector<char>   rawValid(count, 0), valid(count, 0);
     for (int k = 0; k < count; ++k)
     {
       const double distance = (k - (n + margin)) * m_ProfileStep;
       PointType    x = positions[v] + normals[v] * distance;
       if (m_Interpolator->IsInsideBuffer(x))
       {
-        profile[k] = m_Interpolator->Evaluate(x);
+        raw[k] = m_Interpolator->Evaluate(x);
+        rawValid[k] = std::isfinite(raw[k]);
+      }
+    }
+    // Gaussian smoothing along the profile; a sample is valid when its whole window is.
+    for (int k = kernelRadius; k + kernelRadius < count; ++k)
+    {
+      double sum = 0.0;
+      bool   ok = true;
+      for (int j = -kernelRadius; j <= kernelRadius && ok; ++j)
+      {
+        ok = rawValid[k + j] != 0;
+        sum += kernel[j + kernelRadius] * raw[k + j];
+      }
+      if (ok)
+      {
+        profile[k] = sum;
         valid[k] = 1;
       }
     }
@@ -161,9 +196,14 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> &  positions,
     }
     if (best >= 0)
     {
-      Match & m = matches[s];
+      // Sub-sample position of the gradient extremum: the vertex of the parabola through the derivative at the
+      // three samples around it, so that distances are not quantised to the profile step.
+      const double gm = derivative(best - 1), g0 = derivative(best), gp = derivative(best + 1);
+      const double curvature = gm - 2.0 * g0 + gp;
+      const double shift = curvature != 0.0 ? std::max(-0.5, std::min(0.5, 0.5 * (gm - gp) / curvature)) : 0.0;
+      Match &      m = matches[s];
       m.Found = true;
-      m.Distance = (best - (n + margin)) * m_ProfileStep;
+      m.Distance = (best - (n + margin) + shift) * m_ProfileStep;
       m.Point = positions[v] + normals[v] * m.Distance;
       m.Weight = weight;
     }
@@ -171,6 +211,46 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> &  positions,
   MultiThreaderBase::Pointer threader = MultiThreaderBase::New();
   threader->ParallelizeArray(0, m_SurfaceVertices.size(), search, nullptr);
   return matches;
+}
+
+template <typename TImage>
+double
+BoundaryPointSearch<TImage>::GetEffectiveProfileSmoothing() const
+{
+  if (m_ProfileSmoothing >= 0.0 || !m_Image)
+  {
+    return std::max(0.0, m_ProfileSmoothing);
+  }
+  const auto & spacing = m_Image->GetSpacing();
+  double       smallest = spacing[0];
+  for (unsigned int d = 1; d < ImageType::ImageDimension; ++d)
+  {
+    smallest = std::min(smallest, static_cast<double>(spacing[d]));
+  }
+  return m_AutomaticSmoothingFactor * smallest;
+}
+
+template <typename TImage>
+double
+BoundaryPointSearch<TImage>::GetMaximumWeight() const
+{
+  double largest = 0.0;
+  for (SizeValueType s = 0; s < m_SurfaceVertices.size(); ++s)
+  {
+    const SurfaceParameters & p = m_Surface[m_VertexSurface[s]];
+    double                    extent = p.Extent * m_ExtentScale, weight = p.Weight;
+    const auto                region = m_Regions.find(m_VertexRegion[s]);
+    if (region != m_Regions.end())
+    {
+      extent *= region->second.ExtentScale;
+      weight *= region->second.Weight;
+    }
+    if (extent > 0.0)
+    {
+      largest = std::max(largest, weight);
+    }
+  }
+  return largest;
 }
 
 template <typename TImage>
@@ -186,6 +266,8 @@ BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
        << "], gradient >= " << p.GradientThreshold << " sign " << p.GradientSign << ", weight " << p.Weight
        << std::endl;
   }
+  os << indent << "ProfileSmoothing: " << m_ProfileSmoothing << " (effective " << this->GetEffectiveProfileSmoothing()
+     << " mm)" << std::endl;
   os << indent << "ExtentScale: " << m_ExtentScale << ", ProfileStep: " << m_ProfileStep
      << ", InsideOffset: " << m_InsideOffset << std::endl;
 }

@@ -211,15 +211,13 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
   };
   std::vector<ModelType::PointType> positions = apply(current);
   m_TotalIterations = 0;
-  const double extentScale = m_BoundarySearch->GetExtentScale();
   for (unsigned int stage = 0; stage <= static_cast<unsigned int>(m_FinalStage); ++stage)
   {
     m_CurrentStage = static_cast<StageType>(stage);
-    m_BoundarySearch->SetExtentScale(extentScale * m_StageExtentScale[stage]);
     for (m_CurrentIteration = 0; m_CurrentIteration < m_MaximumIterationsPerStage; ++m_CurrentIteration)
     {
       const auto           normals = topology.ComputeVertexNormals(positions);
-      const auto           matches = m_BoundarySearch->Search(positions, normals);
+      const auto           matches = m_BoundarySearch->Search(positions, normals, m_StageExtentScale[stage]);
       std::vector<Vector3> m, d;
       std::vector<double>  w;
       double               distance = 0.0;
@@ -291,8 +289,6 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
       }
     }
   }
-  m_BoundarySearch->SetExtentScale(extentScale);
-
   ModelType * output = this->GetOutput();
   output->DeepCopy(input);
   for (SizeValueType v = 0; v < positions.size(); ++v)
