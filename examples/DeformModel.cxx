@@ -38,16 +38,17 @@ using SearchType = FilterType::SearchType;
 void
 Usage(const char * name)
 {
-  std::cout << "Usage: " << name << " model.vtu image.nii.gz fitted.vtu [options]\n"
-            << dbm_example::BoundaryOptionsHelp << "  (default extent 8 mm)\n"
-            << "Mechanics:\n"
-            << "  --young E --poisson NU   isotropic material (default 1, 0.3; only ratios to the weight matter)\n"
-            << "  --weight W               external force weight relative to the local stiffness (default 0.03)\n"
-            << "  --damping D              damping (default 1)\n"
-            << "  --iterations N           maximum steps (default 400)\n"
-            << "  --tolerance T            stop when no vertex moves more than T mm in a step (default 0.001)\n"
-            << "  --no-preconditioning     plain explicit scheme under the Courant limit\n"
-            << "  --fix-base               keep the basal vertices at their rest position\n";
+  std::cout
+    << "Usage: " << name << " model.vtu image.nii.gz fitted.vtu [options]\n"
+    << dbm_example::BoundaryOptionsHelp << "  (default extent 8 mm)\n"
+    << "Mechanics:\n"
+    << "  --young E --poisson NU   isotropic material (default 1, 0.3; only ratios to the weight matter)\n"
+    << "  --weight W               external force weight relative to the local stiffness (default 0.03)\n"
+    << "  --damping D              damping (default 1)\n"
+    << "  --iterations N           maximum steps (default 400)\n"
+    << "  --tolerance T            stop when the mean vertex motion in a step falls below T mm (default 0.001)\n"
+    << "  --no-preconditioning     plain explicit scheme under the Courant limit\n"
+    << "  --fix-base               keep the basal vertices at their rest position\n";
 }
 } // namespace
 

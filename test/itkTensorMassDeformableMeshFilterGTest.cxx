@@ -250,3 +250,255 @@ TEST(TensorMassDeformableMeshFilter, BadInputAndDivergenceGiveClearErrors)
   text = dbm_test::ExceptionText([&] { noImage->Update(); });
   EXPECT_NE(text.find("an image (or fixed external forces) is needed"), std::string::npos) << text;
 }
+
+namespace
+{
+// A cube of half-width 15 mm (n^3 cells) centred at 0, all its surface tagged epicardium, in an image with a
+// rising step at |x|_inf = edge (mm).
+struct CubeInStep
+{
+  ModelType::Pointer model;
+  ImageType::Pointer image;
+};
+
+CubeInStep
+MakeCubeInStep(unsigned int n, double edge)
+{
+  CubeInStep c;
+  c.model = dbm_test::CubeBlock(n, 30.0 / n, false, -15.0);
+  const itk::TetrahedralMeshTopology topology(c.model);
+  for (const auto v : topology.GetSurfaceVertices())
+    c.model->SetSurfaceTag(v, static_cast<int>(itk::SurfaceTagFlag::Epicardium));
+  c.image = ImageType::New();
+  c.image->SetRegions(itk::Size<3>{ { 60, 60, 60 } });
+  ImageType::PointType origin;
+  origin.Fill(-29.5);
+  c.image->SetOrigin(origin);
+  c.image->Allocate();
+  for (itk::ImageRegionIteratorWithIndex<ImageType> it(c.image, c.image->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it)
+  {
+    ImageType::PointType p;
+    c.image->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+    const double r = std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
+    it.Set(static_cast<float>(100.0 + 700.0 / (1.0 + std::exp(-(r - edge) / 0.7))));
+  }
+  return c;
+}
+
+void
+ConfigureStep(FilterType * filter)
+{
+  SearchType::SurfaceParameters p;
+  p.Extent = 6.0;
+  p.GradientSign = +1;
+  p.InsideMaximum = 450;
+  p.GradientThreshold = 100;
+  filter->GetModifiableBoundarySearch()->SetSurfaceParameters(Surface::Epicardium, p);
+}
+
+// Mean |distance| to the planes |x|_inf = edge of the vertices that start inside a face of the cube (their
+// normals are axis-aligned; at edges and corners the profile runs diagonally).
+double
+FaceResidual(const ModelType * input, const ModelType * model, double edge)
+{
+  double       total = 0.0;
+  unsigned int count = 0;
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    const auto q = input->GetPoint(v);
+    int        onFace = 0, inside = 0;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      onFace += std::abs(std::abs(q[d]) - 15.0) < 1e-9;
+      inside += std::abs(q[d]) < 10.0;
+    }
+    if (onFace == 1 && inside == 2)
+    {
+      const auto p = model->GetPoint(v);
+      total += std::abs(std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) }) - edge);
+      ++count;
+    }
+  }
+  return total / count;
+}
+} // namespace
+
+TEST(TensorMassDeformableMeshFilter, RestShapeUpdatesCloseTheGapToTheBoundary)
+{
+  // The cube must grow by 3 mm on every side: the elastic energy of that dilation from the rest shape holds the
+  // paper's fit short of the boundary; resetting the rest shape at convergence lets it reach the boundary.
+  const auto cube = MakeCubeInStep(6, 18.0);
+  double     residual[2];
+  for (const unsigned int updates : { 0u, 6u })
+  {
+    auto filter = FilterType::New();
+    filter->SetInput(cube.model);
+    filter->SetImage(cube.image);
+    ConfigureStep(filter);
+    filter->SetExternalWeight(0.5);
+    filter->SetDamping(1.0);
+    filter->SetMaximumNumberOfIterations(5000);
+    // A vertex or two at the cube's edges flip between two matches; the mean motion sees through them.
+    filter->SetConvergenceTolerance(1e-3);
+    filter->SetNumberOfRestShapeUpdates(updates);
+    filter->Update();
+    residual[updates ? 1 : 0] = FaceResidual(cube.model, filter->GetOutput(), 18.0);
+    EXPECT_FALSE(filter->GetReachedIterationLimit());
+    EXPECT_EQ(filter->GetRestShapeUpdatesDone(), updates);
+    // The displacement stays relative to the original rest shape.
+    const auto & d = filter->GetOutput()->GetPointArray("Displacement");
+    for (itk::IdentifierType v = 0; v < cube.model->GetNumberOfPoints(); v += 37)
+      for (unsigned int i = 0; i < 3; ++i)
+        EXPECT_NEAR(d(v, i), filter->GetOutput()->GetPoint(v)[i] - cube.model->GetPoint(v)[i], 1e-12);
+    std::cout << updates << " rest-shape updates: mean distance to the boundary " << residual[updates ? 1 : 0]
+              << " mm after " << filter->GetNumberOfIterations() << " steps" << std::endl;
+  }
+  EXPECT_GT(residual[0], 0.5);
+  EXPECT_LT(residual[1], 0.1 * residual[0]);
+}
+
+TEST(TensorMassDeformableMeshFilter, TheStableStepIncludesTheExternalSprings)
+{
+  // Preconditioned, a match is a spring of stiffness w: the stable step is 2 / sqrt(lambda_max + w), so even a
+  // weight far above the stiffness converges without inverting anything.
+  const auto cube = MakeCubeInStep(4, 17.0);
+  double     step[2];
+  for (const int heavy : { 0, 1 })
+  {
+    auto filter = FilterType::New();
+    filter->SetInput(cube.model);
+    filter->SetImage(cube.image);
+    ConfigureStep(filter);
+    filter->SetExternalWeight(heavy ? 20.0 : 0.0);
+    filter->SetMaximumNumberOfIterations(2000);
+    filter->SetDamping(2.0);
+    filter->Update();
+    step[heavy] = filter->GetStableTimeStep();
+    if (heavy)
+    {
+      EXPECT_EQ(filter->GetNumberOfBacktrackedSteps(), 0u);
+      EXPECT_LT(FaceResidual(cube.model, filter->GetOutput(), 17.0), 0.1);
+    }
+  }
+  const double lambda = 4.0 / (step[0] * step[0]);
+  EXPECT_NEAR(step[1], 2.0 / std::sqrt(lambda + 20.0), 1e-9);
+}
+
+TEST(TensorMassDeformableMeshFilter, BasePlaneHoldsTheBase)
+{
+  // With no other force, the base plane z = 22 moves the generic model (base at z = 30) down rigidly: every
+  // base vertex ends on the plane and the apex 8 mm lower.
+  auto source = itk::LeftVentricleModelSource::New();
+  source->SetNumberOfLongitudinalLayers(12);
+  source->SetNumberOfCircumferentialSectors(12);
+  source->Update();
+  const ModelType * model = source->GetOutput();
+  auto              filter = FilterType::New();
+  filter->SetInput(model);
+  filter->SetExternalForces(std::vector<Vector3>(model->GetNumberOfPoints(), Vector3::Zero()));
+  ModelType::PointType   point;
+  itk::Vector<double, 3> normal;
+  point.Fill(0.0);
+  point[2] = 22.0;
+  normal.Fill(0.0);
+  normal[2] = -3.0; // normalised; the side does not matter
+  filter->SetBasePlane(point, normal);
+  // Only the base is pulled: the rigid mode's stiffness is small, so damp it near critically.
+  filter->SetDamping(0.3);
+  filter->SetMaximumNumberOfIterations(20000);
+  filter->SetConvergenceTolerance(1e-8);
+  filter->Update();
+  double worst = 0.0;
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    if (model->GetSurfaceTag(v) & static_cast<int>(itk::SurfaceTagFlag::Base))
+      worst = std::max(worst, std::abs(filter->GetOutput()->GetPoint(v)[2] - 22.0));
+    EXPECT_NEAR(filter->GetOutput()->GetPoint(v)[2] - model->GetPoint(v)[2], -8.0, 1e-3);
+  }
+  EXPECT_LT(worst, 1e-3) << filter->GetNumberOfIterations() << " steps, mean motion " << filter->GetLastMeanMotion();
+  // A model without base vertices cannot be held.
+  auto untagged = ModelType::New();
+  untagged->DeepCopy(model);
+  untagged->RemovePointArray(ModelType::SurfaceTagName);
+  filter->SetInput(untagged);
+  const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("no vertex of the model is tagged Base"), std::string::npos) << text;
+}
+
+TEST(TensorMassDeformableMeshFilter, BacktrackingKeepsEveryTetrahedronPositive)
+{
+  // The centre vertex of a block starts 9.5 of its 10 mm towards the top face and springs back; near the stable
+  // limit the first steps overshoot past the bottom face, which would invert the tetrahedra there. Halved steps
+  // keep every tetrahedron positive and the run still ends at rest.
+  auto                             model = dbm_test::CubeBlock(2, 10.0, false);
+  std::vector<itk::IdentifierType> boundary;
+  itk::IdentifierType              centre = 0;
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    const auto p = model->GetPoint(v);
+    if (p[0] == 10.0 && p[1] == 10.0 && p[2] == 10.0)
+      centre = v;
+    else
+      boundary.push_back(v);
+  }
+  const auto rest = itk::TetrahedralMeshTopology::GetPositions(model);
+  auto       start = ModelType::New();
+  start->DeepCopy(model);
+  auto p = model->GetPoint(centre);
+  p[2] += 9.5;
+  start->SetPoint(centre, p);
+  start->CheckTetrahedra();
+  auto filter = FilterType::New();
+  filter->SetInput(start);
+  filter->SetRestPositions(rest);
+  filter->SetFixedVertices(boundary);
+  filter->SetExternalForces(std::vector<Vector3>(model->GetNumberOfPoints(), Vector3::Zero()));
+  filter->SetMaximumNumberOfIterations(1);
+  filter->Update();
+  filter->SetTimeStep(0.95 * filter->GetStableTimeStep());
+  filter->SetDamping(0.01);
+  filter->SetMaximumNumberOfIterations(20000);
+  filter->SetConvergenceTolerance(1e-9);
+  filter->Update();
+  EXPECT_GT(filter->GetNumberOfBacktrackedSteps(), 0u);
+  EXPECT_FALSE(filter->GetReachedIterationLimit());
+  EXPECT_LT(filter->GetOutput()->GetPoint(centre).EuclideanDistanceTo(model->GetPoint(centre)), 1e-3);
+  filter->GetOutput()->CheckTetrahedra();
+}
+
+TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
+{
+  const auto l = Load(0.002);
+  auto       filter = FilterType::New();
+  filter->SetInput(l.source->GetOutput());
+  filter->SetExternalForces(l.pressure);
+  for (const auto & bad : { FilterType::Material::Isotropic(-1.0, 0.3),
+                            FilterType::Material::Isotropic(1.0, 0.5),
+                            FilterType::Material::Isotropic(1.0, -1.5) })
+  {
+    filter->SetMaterials({ bad });
+    const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+    EXPECT_NE(text.find("is not positive definite"), std::string::npos) << text;
+  }
+  filter->SetMaterials({ FilterType::Material::Isotropic(1.0, 0.3) });
+  filter->SetDamping(-1.0);
+  std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("damping -1"), std::string::npos) << text;
+  filter->SetDamping(0.5);
+  // A vertex that no tetrahedron uses has no mass.
+  auto model = ModelType::New();
+  model->DeepCopy(l.source->GetOutput());
+  ModelType::PointType lonely;
+  lonely.Fill(500.0);
+  model->SetPoint(model->GetNumberOfPoints(), lonely);
+  model->InitializeStandardAttributes();
+  auto forces = l.pressure;
+  forces.push_back(Vector3::Zero());
+  filter->SetInput(model);
+  filter->SetExternalForces(forces);
+  text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("vertex " + std::to_string(model->GetNumberOfPoints() - 1) + " belongs to no tetrahedron"),
+            std::string::npos)
+    << text;
+}

@@ -33,29 +33,37 @@ namespace itk
  * transversely isotropic about the per-tetrahedron fibre), and an external energy from the image.
  *
  * Dynamics: M x'' + C x' + K (x - x0) = F, lumped masses (density Density), damping C = Damping M, explicit
- * (semi-implicit Euler) time integration. x0 is the rest shape: the input's positions unless set
- * (SetRestPositions; the tracker uses the previous frame's fit). With Preconditioning (default on) each block
- * row of the system is multiplied by the inverse of its diagonal block, as in section 3.3.1.1, so that the
- * stable time step no longer depends on the Lame constants (it changes how fast the model converges, not
- * where); without it the time step must respect the Courant limit l sqrt(rho / (lambda + 2 mu)) of the
+ * (symplectic Euler) time integration with the damping taken implicitly, so that any damping is stable. x0 is the rest
+ * shape: the input's positions unless set (SetRestPositions; the tracker uses the previous frame's fit). With
+ * Preconditioning (default on) each block row of the system is multiplied by the inverse of its diagonal block, as in
+ * section 3.3.1.1, so that the stable time step no longer depends on the Lame constants (it changes how fast the model
+ * converges, not where); without it the time step must respect the Courant limit l sqrt(rho / (lambda + 2 mu)) of the
  * stiffest material and shortest edge. TimeStep 0 (default) picks 0.5 of the stable step; a larger one is an
  * error.
  *
- * External force (section 3.3.2): on each surface vertex, along its normal, proportional to the distance to
- * the boundary point matched by the BoundaryPointSearch: F_v = ExternalWeight * |K_vv| * s n, with |K_vv|
- * the norm of the vertex's stiffness block (so the weight is relative to the local stiffness) and a per-region
- * external scale; the search extent shrinks from 1 to FinalExtentScale over the iterations (coarse to fine).
- * SetExternalForces replaces the image forces by fixed ones (for tests and for the static mode).
+ * External force (section 3.3.2): on each surface vertex, along its normal n, proportional to the signed
+ * distance d to the boundary point matched by the BoundaryPointSearch: F_v = w d n / (n^T K_vv^-1 n), with
+ * w = ExternalWeight times the match's weight and the region's external scale, and K_vv the vertex's stiffness
+ * block. The scale 1 / (n^T K_vv^-1 n) is the vertex's stiffness along its normal, so that w is relative to the
+ * local stiffness whatever the material, and, preconditioned, the force pulls the vertex towards its match as
+ * a spring of stiffness exactly w: the stable step includes it (below), so a large weight cannot make the
+ * scheme unstable, also at thin or anisotropic tetrahedra. The search extent shrinks from 1 to
+ * FinalExtentScale over the first half of the iterations (coarse to fine). SetExternalForces replaces the
+ * image forces by fixed ones (for tests and for the static mode).
  *
  * Materials: a table indexed by the model's MaterialId (default one isotropic material, E = 1, nu = 0.3), the
  * model's FibreDirection per tetrahedron, and per RegionLabel a scale of the internal and external energies.
  * Fixed vertices (SetFixedVertices) keep their rest position.
  *
- * Stops when the largest vertex motion in a step falls below ConvergenceTolerance (mm), and the mean below
- * MeanConvergenceTolerance if set, or after
- * MaximumNumberOfIterations; IterationEvent after every step. It never returns an inverted or non-finite
- * model: a step that inverts a tetrahedron or produces a non-finite coordinate throws, naming the step, the
- * tetrahedron or vertex and the value.
+ * Stops when the mean vertex motion in a step falls below ConvergenceTolerance (mm), and the largest below
+ * MaximumMotionTolerance if set (a few vertices whose match flips between two edges keep moving, so the mean
+ * is the robust criterion), or after MaximumNumberOfIterations; IterationEvent after every step, and the loop
+ * honours AbortGenerateData. The stable step is 2 / sqrt(lambda_max) of the preconditioned (or mass-scaled)
+ * stiffness plus the bound of the external springs; TimeStep 0 (default) takes half of it. It never returns an
+ * inverted or non-finite model: a step that would invert a tetrahedron is halved (velocities too), up to 8
+ * times, which absorbs the occasional jump of a match; a step that still inverts one, or 50 consecutive
+ * backtracked steps (the forces keep crushing the mesh), throws, naming the step, the tetrahedron and its
+ * volume.
  *
  * SolverMode Static solves K (x - x0) = F once for the (fixed or initial image) forces with a conjugate
  * gradient, which needs fixed vertices to remove the rigid motions.
@@ -130,6 +138,25 @@ public:
     m_FixedVertices = vertices;
     this->Modified();
   }
+  /** Beyond the paper: a plane that holds the base. The vertices tagged Base (the basal rim and the basal
+   * surface) are pulled along the plane's unit normal towards it, as the image forces pull surface vertices
+   * towards their matches (the same normal-stiffness scale, weight BasePlaneWeight), so that the model's base
+   * stays where the image shows the base (e.g. at the most basal slice that holds LV cavity) even where the
+   * slices do not resolve it. */
+  void
+  SetBasePlane(const ModelType::PointType & point, const Vector<double, 3> & normal);
+  void
+  RemoveBasePlane()
+  {
+    m_HasBasePlane = false;
+    this->Modified();
+  }
+  itkGetConstMacro(HasBasePlane, bool);
+  itkGetConstReferenceMacro(BasePlanePoint, ModelType::PointType);
+  itkGetConstReferenceMacro(BasePlaneNormal, Vector3);
+  itkSetMacro(BasePlaneWeight, double);
+  itkGetConstMacro(BasePlaneWeight, double);
+
   /** Fixed external forces (one per vertex) instead of the image forces; empty to use the image. */
   void
   SetExternalForces(const std::vector<Vector3> & forces)
@@ -158,9 +185,19 @@ public:
   itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
   itkSetMacro(ConvergenceTolerance, double);
   itkGetConstMacro(ConvergenceTolerance, double);
-  /** Also required for convergence: the mean vertex motion in a step below this (mm; default 0 = unused). */
-  itkSetMacro(MeanConvergenceTolerance, double);
-  itkGetConstMacro(MeanConvergenceTolerance, double);
+  /** Also required for convergence: the largest vertex motion in a step below this (mm; default 0 = unused). */
+  itkSetMacro(MaximumMotionTolerance, double);
+  itkGetConstMacro(MaximumMotionTolerance, double);
+  /** Beyond the paper: when the fit has converged, reset the rest shape to the fitted shape and continue, this
+   * many times (default 0: the paper's fit, elasticity measured from the rest shape throughout). Each update
+   * lets the elastic energy regularise the next increment rather than the whole deformation from a generic
+   * shape, so the surface closes the remaining gap to the image boundaries (shrinking by the ratio of the
+   * smooth modes' stiffness to the external one at every update) while each increment stays smooth. The
+   * "Displacement" output stays relative to the original rest shape. */
+  itkSetMacro(NumberOfRestShapeUpdates, unsigned int);
+  itkGetConstMacro(NumberOfRestShapeUpdates, unsigned int);
+  /** Rest-shape updates made by the last run. */
+  itkGetConstMacro(RestShapeUpdatesDone, unsigned int);
   /** Re-run the boundary search every this many steps (default 1). */
   itkSetMacro(SearchInterval, unsigned int);
   itkGetConstMacro(SearchInterval, unsigned int);
@@ -171,7 +208,15 @@ public:
    * material), for comparison with the StableTimeStep of the unpreconditioned scheme. */
   itkGetConstMacro(CourantTimeStep, double);
   itkGetConstMacro(NumberOfIterations, unsigned int);
+  /** True when the last run stopped at MaximumNumberOfIterations rather than by convergence. */
+  itkGetConstMacro(ReachedIterationLimit, bool);
+  /** Steps of the last run that were halved to keep every tetrahedron positive. */
+  itkGetConstMacro(NumberOfBacktrackedSteps, unsigned int);
   itkGetConstMacro(LastMaximumMotion, double);
+  itkGetConstMacro(LastMeanMotion, double);
+  /** Surface vertices matched to an image boundary at the last search, and their mean |signed distance| (mm). */
+  itkGetConstMacro(NumberOfMatches, SizeValueType);
+  itkGetConstMacro(MeanMatchDistance, double);
   /** External forces applied at the last step (per vertex). */
   const std::vector<Vector3> &
   GetLastExternalForces() const
@@ -190,6 +235,48 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  using Matrix3 = TensorMassStiffness::Matrix3;
+  /** What one run works on, built by Prepare and shared by the named steps below. */
+  struct Problem
+  {
+    TetrahedralMeshTopology                         Topology;
+    std::vector<ModelType::TetrahedronConnectivity> Tetrahedra;
+    std::vector<Material>                           Materials; // per tetrahedron, region scale applied
+    std::vector<Vector3>                            Fibres;    // per tetrahedron, unit or zero
+    TensorMassStiffness::Assembly                   K;
+    std::vector<Vector3>                            Rest;         // current rest shape
+    std::vector<Vector3>                            OriginalRest; // for the Displacement output
+    std::vector<Vector3>                            X;
+    std::vector<char>                               Fixed;
+    std::vector<char>                               Base;            // vertices tagged Base
+    std::vector<Matrix3>                            InverseDiagonal; // K_vv^-1
+    bool                                            ImageForces{ false };
+  };
+  /** Checks the inputs, assembles the stiffness at the rest shape, and sets the start positions. */
+  void
+  Prepare(const ModelType * input, Problem & problem);
+  /** Stiffness blocks and their diagonal inverses at the current rest shape. */
+  void
+  AssembleAtRest(Problem & problem) const;
+  /** External forces at the current positions (fixed ones, or from the boundary search at this iteration). */
+  void
+  ComputeExternalForces(const Problem & problem, unsigned int iteration, std::vector<Vector3> & forces);
+  /** Per-vertex inverse "mass" of the explicit scheme: the lumped mass, or preconditioned K_vv^-1. */
+  std::vector<Matrix3>
+  ComputeInverseMass(const Problem & problem) const;
+  /** The stable step of the scheme (and the paper's Courant estimate, for comparison). */
+  void
+  EstimateStableTimeStep(const Problem & problem, const std::vector<Matrix3> & inverseMass);
+  void
+  SolveStatic(Problem & problem);
+  void
+  Integrate(Problem & problem);
+  /** The smallest tetrahedron volume at positions x, and which. */
+  static double
+  SmallestVolume(const Problem & problem, const std::vector<Vector3> & x, SizeValueType & which);
+  void
+  WriteOutput(const ModelType * input, const Problem & problem);
+
   typename SearchType::Pointer      m_BoundarySearch;
   std::vector<Material>             m_Materials{ Material::Isotropic(1.0, 0.3) };
   std::map<int, RegionScale>        m_RegionScales;
@@ -205,12 +292,23 @@ private:
   double                            m_FinalExtentScale{ 0.5 };
   unsigned int                      m_MaximumNumberOfIterations{ 500 };
   double                            m_ConvergenceTolerance{ 1e-3 };
+  double                            m_MaximumMotionTolerance{ 0.0 };
   unsigned int                      m_SearchInterval{ 1 };
+  bool                              m_HasBasePlane{ false };
+  ModelType::PointType              m_BasePlanePoint;
+  Vector3                           m_BasePlaneNormal{ Vector3::UnitZ() };
+  double                            m_BasePlaneWeight{ 1.0 };
+  unsigned int                      m_NumberOfRestShapeUpdates{ 0 };
+  unsigned int                      m_RestShapeUpdatesDone{ 0 };
   double                            m_StableTimeStep{ 0.0 };
   double                            m_CourantTimeStep{ 0.0 };
-  double                            m_MeanConvergenceTolerance{ 0.0 };
   unsigned int                      m_NumberOfIterations{ 0 };
+  bool                              m_ReachedIterationLimit{ false };
+  unsigned int                      m_NumberOfBacktrackedSteps{ 0 };
   double                            m_LastMaximumMotion{ 0.0 };
+  double                            m_LastMeanMotion{ 0.0 };
+  SizeValueType                     m_NumberOfMatches{ 0 };
+  double                            m_MeanMatchDistance{ 0.0 };
   std::vector<Vector3>              m_LastForces;
 };
 } // namespace itk

@@ -22,6 +22,7 @@
 
 #include "itkTetrahedronGeometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -32,6 +33,25 @@ TensorMassDeformableMeshFilter<TImage>::TensorMassDeformableMeshFilter()
   : m_BoundarySearch(SearchType::New())
 {
   this->AddOptionalInputName("Image");
+  m_BasePlanePoint.Fill(0.0);
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::SetBasePlane(const ModelType::PointType & point,
+                                                     const Vector<double, 3> &    normal)
+{
+  const double norm = normal.GetNorm();
+  if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(point[0]) || !std::isfinite(point[1]) ||
+      !std::isfinite(point[2]))
+  {
+    itkExceptionMacro("base plane: point " << point << " and normal " << normal
+                                           << " must be finite, the normal non-zero");
+  }
+  m_BasePlanePoint = point;
+  m_BasePlaneNormal = Vector3(normal[0], normal[1], normal[2]) / norm;
+  m_HasBasePlane = true;
+  this->Modified();
 }
 
 template <typename TImage>
@@ -47,30 +67,35 @@ TensorMassDeformableMeshFilter<TImage>::GenerateInputRequestedRegion()
 
 template <typename TImage>
 void
-TensorMassDeformableMeshFilter<TImage>::GenerateData()
+TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem & problem)
 {
-  using Matrix3 = TensorMassStiffness::Matrix3;
-  const ModelType * input = this->GetInput();
-  if (input == nullptr)
-  {
-    itkExceptionMacro("no input model");
-  }
-  const auto                              tets = input->GetCheckedTetrahedra();
-  const TetrahedralMeshTopology           topology(input);
-  const auto                              start = TetrahedralMeshTopology::GetPositions(input);
-  const SizeValueType                     n = start.size();
-  const std::vector<ModelType::PointType> rest = m_RestPositions.empty() ? start : m_RestPositions;
+  problem.Tetrahedra = input->GetCheckedTetrahedra();
+  problem.Topology = TetrahedralMeshTopology(input);
+  const auto          start = TetrahedralMeshTopology::GetPositions(input);
+  const SizeValueType n = start.size();
+  const auto          rest = m_RestPositions.empty() ? start : m_RestPositions;
   if (rest.size() != n)
   {
     itkExceptionMacro("rest positions: " << rest.size() << " given for a model of " << n << " vertices");
   }
-  const bool fixedForces = !m_FixedForces.empty();
-  if (fixedForces && m_FixedForces.size() != n)
+  for (SizeValueType v = 0; v < n; ++v)
+  {
+    const auto range = problem.Topology.GetVertexTetrahedra(v);
+    if (range.first == range.second)
+    {
+      itkExceptionMacro("vertex " << v << " belongs to no tetrahedron: it has no mass or stiffness");
+    }
+    if (!std::isfinite(rest[v][0]) || !std::isfinite(rest[v][1]) || !std::isfinite(rest[v][2]))
+    {
+      itkExceptionMacro("rest position of vertex " << v << " is not finite: " << rest[v]);
+    }
+  }
+  if (!m_FixedForces.empty() && m_FixedForces.size() != n)
   {
     itkExceptionMacro("external forces: " << m_FixedForces.size() << " given for a model of " << n << " vertices");
   }
-  const ImageType * image = this->GetImage();
-  if (!fixedForces && image == nullptr)
+  problem.ImageForces = m_FixedForces.empty();
+  if (problem.ImageForces && this->GetImage() == nullptr)
   {
     itkExceptionMacro("an image (or fixed external forces) is needed");
   }
@@ -78,11 +103,19 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   {
     itkExceptionMacro("the material table is empty");
   }
+  if (!(m_Density > 0.0) || !std::isfinite(m_Density) || !(m_Damping >= 0.0) || !std::isfinite(m_Damping) ||
+      !(m_ExternalWeight >= 0.0) || !std::isfinite(m_ExternalWeight) || !(m_TimeStep >= 0.0))
+  {
+    itkExceptionMacro("density " << m_Density << ", damping " << m_Damping << ", external weight " << m_ExternalWeight
+                                 << " and time step " << m_TimeStep
+                                 << ": the density must be positive, the others non-negative and finite");
+  }
 
   // Materials and fibres per tetrahedron; per-region internal scale.
-  std::vector<Material> materials(tets.size());
-  std::vector<Vector3>  fibres(tets.size());
-  for (SizeValueType c = 0; c < tets.size(); ++c)
+  const SizeValueType tets = problem.Tetrahedra.size();
+  problem.Fibres.resize(tets);
+  problem.Materials.resize(tets);
+  for (SizeValueType c = 0; c < tets; ++c)
   {
     const int id = input->GetMaterialId(c);
     if (id < 0 || static_cast<SizeValueType>(id) >= m_Materials.size())
@@ -90,236 +123,435 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
       itkExceptionMacro("tetrahedron " << c << " has MaterialId " << id << " but the table has " << m_Materials.size()
                                        << " materials");
     }
-    materials[c] = m_Materials[id];
+    problem.Materials[c] = m_Materials[id];
     const auto region = m_RegionScales.find(input->GetRegionLabel(c));
     if (region != m_RegionScales.end())
     {
-      materials[c].Scale *= region->second.Internal;
+      problem.Materials[c].Scale *= region->second.Internal;
     }
     const auto   f = input->GetFibreDirection(c);
     const double norm = f.GetNorm();
-    fibres[c] = norm > 0.0 ? Vector3(Vector3(f[0], f[1], f[2]) / norm) : Vector3(Vector3::Zero());
+    problem.Fibres[c] = norm > 0.0 ? Vector3(Vector3(f[0], f[1], f[2]) / norm) : Vector3(Vector3::Zero());
   }
-  const auto        K = TensorMassStiffness::Assemble(topology, rest, fibres, materials);
-  std::vector<char> isFixed(n, 0);
+  problem.Base.assign(n, 0);
+  for (SizeValueType v = 0; v < n; ++v)
+  {
+    problem.Base[v] = (input->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base)) != 0;
+  }
+  if (m_HasBasePlane && std::find(problem.Base.begin(), problem.Base.end(), 1) == problem.Base.end())
+  {
+    itkExceptionMacro("a base plane is set but no vertex of the model is tagged Base");
+  }
+  problem.Fixed.assign(n, 0);
   for (const auto v : m_FixedVertices)
   {
     if (v >= n)
     {
       itkExceptionMacro("fixed vertex " << v << " does not exist (" << n << " vertices)");
     }
-    isFixed[v] = 1;
+    problem.Fixed[v] = 1;
   }
-  std::vector<Vector3> x(n), x0(n);
+  problem.Rest.resize(n);
+  problem.X.resize(n);
   for (SizeValueType v = 0; v < n; ++v)
   {
-    x[v] = Vector3(start[v][0], start[v][1], start[v][2]);
-    x0[v] = Vector3(rest[v][0], rest[v][1], rest[v][2]);
-    if (isFixed[v])
+    problem.Rest[v] = Vector3(rest[v][0], rest[v][1], rest[v][2]);
+    problem.X[v] = problem.Fixed[v] ? problem.Rest[v] : Vector3(start[v][0], start[v][1], start[v][2]);
+  }
+  problem.OriginalRest = problem.Rest;
+  this->AssembleAtRest(problem);
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::AssembleAtRest(Problem & problem) const
+{
+  std::vector<ModelType::PointType> rest(problem.Rest.size());
+  for (SizeValueType v = 0; v < rest.size(); ++v)
+  {
+    rest[v] = ModelType::PointType(problem.Rest[v].data());
+  }
+  problem.K = TensorMassStiffness::Assemble(problem.Topology, rest, problem.Fibres, problem.Materials);
+  problem.InverseDiagonal.assign(rest.size(), Matrix3::Zero());
+  for (SizeValueType v = 0; v < rest.size(); ++v)
+  {
+    // A material that is not positive definite (E <= 0, nu >= 0.5 or < -1) shows here first.
+    Eigen::SelfAdjointEigenSolver<Matrix3> eigen(problem.K.Vertex[v]);
+    if (!(eigen.eigenvalues()[0] > 0.0) || !problem.K.Vertex[v].allFinite())
     {
-      x[v] = x0[v];
+      itkExceptionMacro("the stiffness at vertex " << v << " is not positive definite (smallest eigenvalue "
+                                                   << eigen.eigenvalues()[0]
+                                                   << "): check the materials (E > 0, -1 < nu < 0.5)");
+    }
+    problem.InverseDiagonal[v] = problem.K.Vertex[v].inverse();
+  }
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(const Problem & problem, unsigned int iteration,
+                                                              std::vector<Vector3> & forces)
+{
+  const SizeValueType n = problem.X.size();
+  forces = problem.ImageForces ? std::vector<Vector3>(n, Vector3::Zero()) : m_FixedForces;
+  if (m_HasBasePlane)
+  {
+    const Vector3   origin(m_BasePlanePoint[0], m_BasePlanePoint[1], m_BasePlanePoint[2]);
+    const Vector3 & normal = m_BasePlaneNormal;
+    for (SizeValueType v = 0; v < n; ++v)
+    {
+      if (problem.Base[v])
+      {
+        const double distance = normal.dot(origin - problem.X[v]);
+        const double stiffness = 1.0 / normal.dot(problem.InverseDiagonal[v] * normal);
+        forces[v] += m_BasePlaneWeight * stiffness * distance * normal;
+      }
     }
   }
-
-  // External forces at the current positions: fixed ones, or from the boundary search along the normals.
-  std::vector<Vector3> forces(n, Vector3::Zero());
-  if (!fixedForces)
+  if (!problem.ImageForces)
   {
-    m_BoundarySearch->SetImage(image);
-    m_BoundarySearch->SetModel(input, topology);
-  }
-  const double initialExtentScale = m_BoundarySearch->GetExtentScale();
-  const auto   computeForces = [&](unsigned int iteration) {
-    if (fixedForces)
-    {
-      forces = m_FixedForces;
-      return;
-    }
-    const double progress = std::min(1.0, iteration / (0.5 * std::max(1u, m_MaximumNumberOfIterations)));
-    m_BoundarySearch->SetExtentScale(initialExtentScale * (1.0 - (1.0 - m_FinalExtentScale) * progress));
-    std::vector<ModelType::PointType> positions(n);
-    for (SizeValueType v = 0; v < n; ++v)
-    {
-      positions[v] = ModelType::PointType(x[v].data());
-    }
-    const auto   normals = topology.ComputeVertexNormals(positions);
-    const auto   matches = m_BoundarySearch->Search(positions, normals);
-    const auto & surface = m_BoundarySearch->GetSurfaceVertices();
-    const auto & regions = m_BoundarySearch->GetSurfaceVertexRegions();
-    std::fill(forces.begin(), forces.end(), Vector3::Zero());
-    for (SizeValueType s = 0; s < surface.size(); ++s)
-    {
-      if (!matches[s].Found)
-      {
-        continue;
-      }
-      double     scale = m_ExternalWeight * matches[s].Weight;
-      const auto region = m_RegionScales.find(regions[s]);
-      if (region != m_RegionScales.end())
-      {
-        scale *= region->second.External;
-      }
-      const IdentifierType v = surface[s];
-      const Vector3        normal(normals[v][0], normals[v][1], normals[v][2]);
-      forces[v] = scale * K.Vertex[v].norm() * matches[s].Distance * normal;
-    }
-  };
-
-  ModelType * output = this->GetOutput();
-  const auto  finish = [&]() {
-    m_BoundarySearch->SetExtentScale(initialExtentScale);
-    output->DeepCopy(input);
-    ModelDataArray & displacement = output->AddPointArray("Displacement", 3, ModelDataArray::ValueKind::Real);
-    for (SizeValueType v = 0; v < n; ++v)
-    {
-      output->SetPoint(v, ModelType::PointType(x[v].data()));
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        displacement(v, d) = x[v][d] - x0[v][d];
-      }
-    }
-    m_LastForces = forces;
-  };
-
-  if (m_SolverMode == SolverModeType::Static)
-  {
-    if (m_FixedVertices.empty())
-    {
-      itkExceptionMacro("the static mode needs fixed vertices (SetFixedVertices) to remove the rigid motions");
-    }
-    computeForces(0);
-    std::vector<Vector3> u(n, Vector3::Zero());
-    std::vector<char>    fixedDofs(3 * n, 0);
-    for (SizeValueType v = 0; v < n; ++v)
-    {
-      fixedDofs[3 * v] = fixedDofs[3 * v + 1] = fixedDofs[3 * v + 2] = isFixed[v];
-    }
-    m_NumberOfIterations = TensorMassStiffness::SolveStatic(topology, K, forces, fixedDofs, u);
-    for (SizeValueType v = 0; v < n; ++v)
-    {
-      x[v] = x0[v] + u[v];
-    }
-    finish();
     return;
   }
-
-  // Per-vertex inverse "mass": the lumped mass, or with preconditioning the inverse diagonal stiffness block.
-  std::vector<Matrix3> inverseMass(n, Matrix3::Zero());
-  std::vector<double>  mass(n, 0.0);
-  for (SizeValueType c = 0; c < tets.size(); ++c)
+  // Coarse to fine: the extent shrinks linearly over the first half of the iterations.
+  const double progress = std::min(1.0, iteration / (0.5 * std::max(1u, m_MaximumNumberOfIterations)));
+  const double extentScale = 1.0 - (1.0 - m_FinalExtentScale) * progress;
+  std::vector<ModelType::PointType> positions(n);
+  for (SizeValueType v = 0; v < n; ++v)
   {
-    const double volume =
-      TetrahedronGeometry::SignedVolume(rest[tets[c][0]], rest[tets[c][1]], rest[tets[c][2]], rest[tets[c][3]]);
-    for (const auto v : tets[c])
+    positions[v] = ModelType::PointType(problem.X[v].data());
+  }
+  const auto   normals = problem.Topology.ComputeVertexNormals(positions);
+  const auto   matches = m_BoundarySearch->Search(positions, normals, extentScale);
+  const auto & surface = m_BoundarySearch->GetSurfaceVertices();
+  const auto & regions = m_BoundarySearch->GetSurfaceVertexRegions();
+  m_NumberOfMatches = 0;
+  m_MeanMatchDistance = 0.0;
+  for (SizeValueType s = 0; s < surface.size(); ++s)
+  {
+    if (!matches[s].Found)
+    {
+      continue;
+    }
+    ++m_NumberOfMatches;
+    m_MeanMatchDistance += std::abs(matches[s].Distance);
+    double     weight = m_ExternalWeight * matches[s].Weight;
+    const auto region = m_RegionScales.find(regions[s]);
+    if (region != m_RegionScales.end())
+    {
+      weight *= region->second.External;
+    }
+    const IdentifierType v = surface[s];
+    const Vector3        normal(normals[v][0], normals[v][1], normals[v][2]);
+    // The vertex's stiffness along its normal: preconditioned, the force is a spring of stiffness weight.
+    const double stiffness = 1.0 / normal.dot(problem.InverseDiagonal[v] * normal);
+    forces[v] += weight * stiffness * matches[s].Distance * normal;
+  }
+  if (m_NumberOfMatches > 0)
+  {
+    m_MeanMatchDistance /= m_NumberOfMatches;
+  }
+}
+
+template <typename TImage>
+auto
+TensorMassDeformableMeshFilter<TImage>::ComputeInverseMass(const Problem & problem) const -> std::vector<Matrix3>
+{
+  const SizeValueType  n = problem.X.size();
+  std::vector<double>  mass(n, 0.0);
+  std::vector<Matrix3> inverseMass(n, Matrix3::Zero());
+  for (const auto & t : problem.Tetrahedra)
+  {
+    const Vector3 & p0 = problem.Rest[t[0]];
+    const double volume = (problem.Rest[t[1]] - p0).dot((problem.Rest[t[2]] - p0).cross(problem.Rest[t[3]] - p0)) / 6.0;
+    for (const auto v : t)
     {
       mass[v] += 0.25 * m_Density * volume;
     }
   }
   for (SizeValueType v = 0; v < n; ++v)
   {
-    if (!isFixed[v])
+    if (!problem.Fixed[v])
     {
-      inverseMass[v] = m_Preconditioning ? Matrix3(K.Vertex[v].inverse()) : Matrix3(Matrix3::Identity() / mass[v]);
+      inverseMass[v] = m_Preconditioning ? problem.InverseDiagonal[v] : Matrix3(Matrix3::Identity() / mass[v]);
     }
   }
+  return inverseMass;
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::EstimateStableTimeStep(const Problem &              problem,
+                                                               const std::vector<Matrix3> & inverseMass)
+{
+  const SizeValueType n = problem.X.size();
   // The paper's Courant estimate: shortest edge, stiffest material.
+  double shortest = std::numeric_limits<double>::max(), stiffest = 0.0;
+  for (const auto & e : problem.Topology.GetEdges())
   {
-    double shortest = std::numeric_limits<double>::max(), stiffest = 0.0;
-    for (const auto & e : topology.GetEdges())
-    {
-      shortest = std::min(shortest, rest[e.first].EuclideanDistanceTo(rest[e.second]));
-    }
-    for (const auto & m : materials)
-    {
-      stiffest = std::max(stiffest, m.Scale * (m.Lambda + 2.0 * std::max(m.MuTransverse, m.MuLongitudinal)));
-    }
-    m_CourantTimeStep = shortest * std::sqrt(m_Density / stiffest);
+    shortest = std::min(shortest, (problem.Rest[e.first] - problem.Rest[e.second]).norm());
   }
-  // Stable step of the symplectic Euler scheme: 2 / sqrt(largest eigenvalue of M^-1 K), by power iteration.
+  for (const auto & m : problem.Materials)
   {
-    std::vector<Vector3> q(n), f;
+    stiffest = std::max(stiffest, m.Scale * (m.Lambda + 2.0 * std::max(m.MuTransverse, m.MuLongitudinal)));
+  }
+  m_CourantTimeStep = shortest * std::sqrt(m_Density / stiffest);
+  // Largest eigenvalue of M^-1 K by power iteration.
+  std::vector<Vector3> q(n), f;
+  for (SizeValueType v = 0; v < n; ++v)
+  {
+    q[v] = Vector3(std::sin(1.0 + v), std::cos(2.0 + 3.0 * v), std::sin(0.5 * v + 0.3));
+  }
+  double lambda = 0.0;
+  for (int it = 0; it < 60; ++it)
+  {
+    TensorMassStiffness::Force(problem.Topology, problem.K, q, f);
+    double norm = 0.0;
     for (SizeValueType v = 0; v < n; ++v)
     {
-      q[v] = Vector3(std::sin(1.0 + v), std::cos(2.0 + 3.0 * v), std::sin(0.5 * v + 0.3));
+      q[v] = -(inverseMass[v] * f[v]);
+      norm += q[v].squaredNorm();
     }
-    double lambda = 0.0;
-    for (int it = 0; it < 60; ++it)
+    norm = std::sqrt(norm);
+    lambda = norm;
+    for (auto & y : q)
     {
-      TensorMassStiffness::Force(topology, K, q, f);
-      double norm = 0.0;
-      for (SizeValueType v = 0; v < n; ++v)
-      {
-        q[v] = -(inverseMass[v] * f[v]);
-        norm += q[v].squaredNorm();
-      }
-      norm = std::sqrt(norm);
-      lambda = norm;
-      for (auto & y : q)
-      {
-        y /= norm;
-      }
+      y /= norm;
     }
-    m_StableTimeStep = 2.0 / std::sqrt(1.05 * lambda); // 5 % margin on the estimate
   }
-  const double dt = m_TimeStep > 0.0 ? m_TimeStep : 0.5 * m_StableTimeStep;
-  if (dt > m_StableTimeStep)
+  lambda *= 1.05; // margin on the estimate
+  // The external springs: stiffness at most w along a normal, which preconditioned adds at most w to the
+  // eigenvalues and with lumped masses at most w lambda (each vertex block is bounded by lambda M_vv).
+  double external = m_HasBasePlane ? m_BasePlaneWeight : 0.0; // a base vertex can also be a matched one
+  if (problem.ImageForces)
   {
-    itkExceptionMacro(
-      "time step " << dt << " exceeds the stable step " << m_StableTimeStep
-                   << (m_Preconditioning ? " (preconditioned)" : " (Courant limit of this mesh and material)"));
+    double regionScale = 1.0;
+    for (const auto & r : m_RegionScales)
+    {
+      regionScale = std::max(regionScale, r.second.External);
+    }
+    external += m_ExternalWeight * m_BoundarySearch->GetMaximumWeight() * regionScale;
   }
+  m_StableTimeStep = 2.0 / std::sqrt(m_Preconditioning ? lambda + external : lambda * (1.0 + external));
+}
 
-  std::vector<Vector3> velocity(n, Vector3::Zero()), internal, u(n);
-  m_NumberOfIterations = 0;
+template <typename TImage>
+double
+TensorMassDeformableMeshFilter<TImage>::SmallestVolume(const Problem & problem, const std::vector<Vector3> & x,
+                                                       SizeValueType & which)
+{
+  double smallest = std::numeric_limits<double>::max();
+  for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
+  {
+    const auto & t = problem.Tetrahedra[c];
+    const double volume = (x[t[1]] - x[t[0]]).dot((x[t[2]] - x[t[0]]).cross(x[t[3]] - x[t[0]])) / 6.0;
+    if (!(volume >= smallest))
+    {
+      smallest = volume;
+      which = c;
+    }
+  }
+  return smallest;
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::SolveStatic(Problem & problem)
+{
+  if (m_FixedVertices.empty())
+  {
+    itkExceptionMacro("the static mode needs fixed vertices (SetFixedVertices) to remove the rigid motions");
+  }
+  const SizeValueType  n = problem.X.size();
+  std::vector<Vector3> forces;
+  this->ComputeExternalForces(problem, 0, forces);
+  m_LastForces = forces;
+  std::vector<Vector3> u(n, Vector3::Zero());
+  std::vector<char>    fixedDofs(3 * n, 0);
+  for (SizeValueType v = 0; v < n; ++v)
+  {
+    fixedDofs[3 * v] = fixedDofs[3 * v + 1] = fixedDofs[3 * v + 2] = problem.Fixed[v];
+  }
+  m_NumberOfIterations = TensorMassStiffness::SolveStatic(problem.Topology, problem.K, forces, fixedDofs, u);
+  for (SizeValueType v = 0; v < n; ++v)
+  {
+    problem.X[v] = problem.Rest[v] + u[v];
+  }
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
+{
+  constexpr unsigned int halvings = 8;
+  constexpr unsigned int consecutiveLimit = 50;
+  const SizeValueType    n = problem.X.size();
+  std::vector<Matrix3>   inverseMass;
+  double                 dt = 0.0;
+  const auto             setUp = [&]() {
+    inverseMass = this->ComputeInverseMass(problem);
+    this->EstimateStableTimeStep(problem, inverseMass);
+    dt = m_TimeStep > 0.0 ? m_TimeStep : 0.5 * m_StableTimeStep;
+    if (dt > m_StableTimeStep)
+    {
+      itkExceptionMacro(
+        "time step " << dt << " exceeds the stable step " << m_StableTimeStep
+                     << (m_Preconditioning ? " (preconditioned)" : " (Courant limit of this mesh and material)"));
+    }
+  };
+  setUp();
+
+  std::vector<Vector3> velocity(n, Vector3::Zero()), next(n), trial(n), internal, u(n), forces;
+  unsigned int         consecutive = 0;
   for (unsigned int step = 0; step < m_MaximumNumberOfIterations; ++step)
   {
+    if (this->GetAbortGenerateData())
+    {
+      ProcessAborted e(__FILE__, __LINE__);
+      e.SetDescription("TensorMassDeformableMeshFilter aborted at step " + std::to_string(step));
+      throw e;
+    }
     if (step % std::max(1u, m_SearchInterval) == 0)
     {
-      computeForces(step);
+      this->ComputeExternalForces(problem, step, forces);
     }
     for (SizeValueType v = 0; v < n; ++v)
     {
-      u[v] = x[v] - x0[v];
+      u[v] = problem.X[v] - problem.Rest[v];
     }
-    TensorMassStiffness::Force(topology, K, u, internal);
+    TensorMassStiffness::Force(problem.Topology, problem.K, u, internal);
+    for (SizeValueType v = 0; v < n; ++v)
+    {
+      // Damping taken implicitly, v' = (v + dt a) / (1 + c dt): stable for any damping, where the explicit
+      // v' = v + dt (a - c v) diverges once c dt > 2.
+      next[v] = problem.Fixed[v]
+                  ? Vector3(Vector3::Zero())
+                  : Vector3((velocity[v] + dt * (inverseMass[v] * (internal[v] + forces[v]))) / (1.0 + m_Damping * dt));
+      if (!next[v].allFinite())
+      {
+        itkExceptionMacro("diverged at step " << step << ": vertex " << v << " has a non-finite velocity");
+      }
+    }
+    // Backtracking: halve the step while it would invert a tetrahedron.
+    double        alpha = 1.0;
+    SizeValueType worst = 0;
+    double        smallest = 0.0;
+    for (unsigned int attempt = 0; attempt <= halvings; ++attempt, alpha *= 0.5)
+    {
+      for (SizeValueType v = 0; v < n; ++v)
+      {
+        trial[v] = problem.X[v] + alpha * dt * next[v];
+      }
+      smallest = SmallestVolume(problem, trial, worst);
+      if (smallest > 0.0)
+      {
+        break;
+      }
+    }
+    if (!(smallest > 0.0))
+    {
+      itkExceptionMacro("diverged at step " << step << ": tetrahedron " << worst << " inverted (volume " << smallest
+                                            << ") even with the step halved " << halvings
+                                            << " times; lower ExternalWeight or TimeStep");
+    }
+    if (alpha < 1.0)
+    {
+      ++m_NumberOfBacktrackedSteps;
+      if (++consecutive >= consecutiveLimit)
+      {
+        itkExceptionMacro("diverged at step " << step << ": " << consecutive
+                                              << " consecutive steps would have inverted tetrahedra (tetrahedron "
+                                              << worst << " inverted, smallest volume now " << smallest
+                                              << "); the forces exceed what the material can take: lower "
+                                                 "ExternalWeight or the forces");
+      }
+    }
+    else
+    {
+      consecutive = 0;
+    }
     double motion = 0.0, total = 0.0;
     for (SizeValueType v = 0; v < n; ++v)
     {
-      if (isFixed[v])
-      {
-        continue;
-      }
-      const Vector3 acceleration = inverseMass[v] * (internal[v] + forces[v]) - m_Damping * velocity[v];
-      velocity[v] += dt * acceleration;
-      const Vector3 delta = dt * velocity[v];
-      x[v] += delta;
-      motion = std::max(motion, delta.norm());
-      total += delta.norm();
-      if (!x[v].allFinite())
-      {
-        itkExceptionMacro("diverged at step " << step << ": vertex " << v << " has a non-finite coordinate");
-      }
+      velocity[v] = alpha * next[v];
+      const double delta = (trial[v] - problem.X[v]).norm();
+      motion = std::max(motion, delta);
+      total += delta;
     }
-    for (SizeValueType c = 0; c < tets.size(); ++c)
-    {
-      const auto & t = tets[c];
-      const double volume = (x[t[1]] - x[t[0]]).dot((x[t[2]] - x[t[0]]).cross(x[t[3]] - x[t[0]])) / 6.0;
-      if (!(volume > 0.0))
-      {
-        itkExceptionMacro("diverged at step " << step << ": tetrahedron " << c << " inverted (volume " << volume
-                                              << "); lower ExternalWeight or TimeStep");
-      }
-    }
+    problem.X.swap(trial);
+    m_LastForces = forces;
     ++m_NumberOfIterations;
     m_LastMaximumMotion = motion;
+    m_LastMeanMotion = total / n;
+    this->UpdateProgress(static_cast<float>(step + 1) / m_MaximumNumberOfIterations);
     this->InvokeEvent(IterationEvent());
-    if (step > 2 && motion < m_ConvergenceTolerance &&
-        (m_MeanConvergenceTolerance <= 0.0 || total / n < m_MeanConvergenceTolerance))
+    if (step > 2 && alpha == 1.0 && m_LastMeanMotion < m_ConvergenceTolerance &&
+        (m_MaximumMotionTolerance <= 0.0 || motion < m_MaximumMotionTolerance))
     {
-      break;
+      if (m_RestShapeUpdatesDone == m_NumberOfRestShapeUpdates)
+      {
+        m_ReachedIterationLimit = false;
+        return;
+      }
+      // Converged against this rest shape: it becomes the rest shape of the next increment.
+      ++m_RestShapeUpdatesDone;
+      problem.Rest = problem.X;
+      this->AssembleAtRest(problem);
+      setUp();
+      std::fill(velocity.begin(), velocity.end(), Vector3::Zero());
     }
   }
-  finish();
+  m_ReachedIterationLimit = m_MaximumNumberOfIterations > 0;
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::WriteOutput(const ModelType * input, const Problem & problem)
+{
+  ModelType * output = this->GetOutput();
+  output->DeepCopy(input);
+  ModelDataArray & displacement = output->AddPointArray("Displacement", 3, ModelDataArray::ValueKind::Real);
+  for (SizeValueType v = 0; v < problem.X.size(); ++v)
+  {
+    output->SetPoint(v, ModelType::PointType(problem.X[v].data()));
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      displacement(v, d) = problem.X[v][d] - problem.OriginalRest[v][d];
+    }
+  }
+  output->SetBufferedRegion(output->GetRequestedRegion());
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::GenerateData()
+{
+  const ModelType * input = this->GetInput();
+  if (input == nullptr)
+  {
+    itkExceptionMacro("no input model");
+  }
+  m_NumberOfIterations = 0;
+  m_NumberOfBacktrackedSteps = 0;
+  m_RestShapeUpdatesDone = 0;
+  m_ReachedIterationLimit = false;
+  m_NumberOfMatches = 0;
+  m_MeanMatchDistance = 0.0;
+  Problem problem;
+  this->Prepare(input, problem);
+  if (problem.ImageForces)
+  {
+    m_BoundarySearch->SetImage(this->GetImage());
+    m_BoundarySearch->SetModel(input, problem.Topology);
+  }
+  if (m_SolverMode == SolverModeType::Static)
+  {
+    this->SolveStatic(problem);
+  }
+  else
+  {
+    this->Integrate(problem);
+  }
+  this->WriteOutput(input, problem);
 }
 
 template <typename TImage>
@@ -332,8 +564,17 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << ", TimeStep: " << m_TimeStep << std::endl;
   os << indent << "ExternalWeight: " << m_ExternalWeight << ", FinalExtentScale: " << m_FinalExtentScale << std::endl;
   os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations
-     << ", ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
-  os << indent << "Materials: " << m_Materials.size() << ", fixed vertices: " << m_FixedVertices.size() << std::endl;
+     << ", ConvergenceTolerance: " << m_ConvergenceTolerance << ", MaximumMotionTolerance: " << m_MaximumMotionTolerance
+     << ", SearchInterval: " << m_SearchInterval << ", NumberOfRestShapeUpdates: " << m_NumberOfRestShapeUpdates
+     << std::endl;
+  os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
+     << m_BasePlaneNormal.transpose() << ", weight " << m_BasePlaneWeight << ")" << std::endl;
+  os << indent << "Materials: " << m_Materials.size() << ", region scales: " << m_RegionScales.size()
+     << ", fixed vertices: " << m_FixedVertices.size() << ", rest positions: " << m_RestPositions.size()
+     << ", fixed forces: " << m_FixedForces.size() << std::endl;
+  os << indent << "Last run: " << m_NumberOfIterations << " steps (stable step " << m_StableTimeStep << ", Courant "
+     << m_CourantTimeStep << "), " << m_NumberOfBacktrackedSteps << " backtracked" << std::endl;
+  m_BoundarySearch->Print(os, indent.GetNextIndent());
 }
 } // namespace itk
 

@@ -76,6 +76,19 @@ public:
     }
   };
 
+  /** The stress of the constitutive law for a small strain e (symmetric) and unit fibre a (zero: isotropic):
+   * sigma = Scale [lambda tr(e) I + 2 muT e + alpha ((a.e a) I + tr(e) A) + 2 (muL - muT) (A e + e A)
+   * + beta (a.e a) A], in the units of the material's moduli. */
+  static Matrix3
+  Stress(const Material & m, const Vector3 & a, const Matrix3 & e)
+  {
+    const Matrix3 I = Matrix3::Identity();
+    const Matrix3 A = a * a.transpose();
+    const double  aea = a.dot(e * a);
+    return m.Scale * (m.Lambda * e.trace() * I + 2.0 * m.MuTransverse * e + m.Alpha * (aea * I + e.trace() * A) +
+                      2.0 * (m.MuLongitudinal - m.MuTransverse) * (A * e + e * A) + m.Beta * aea * A);
+  }
+
   /** The block K_jk of one tetrahedron (g: barycentric gradients, volume V, unit fibre a or zero). */
   static Matrix3
   Block(const std::array<Vector3, 4> & g, double volume, const Vector3 & a, const Material & m, unsigned int j,
