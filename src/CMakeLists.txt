@@ -5,6 +5,8 @@ set(DeformableBiomechanicalModels_SRCS
   itkTetrahedralMeshTopology.cxx
   itkLeftVentricleModelSource.cxx
   itkCardiacPhantom.cxx
+  itkVentricularFunction.cxx
+  itkMyocardialStrainFilter.cxx
   itkVTKUnstructuredGridConversion.cxx
   itkBiomechanicalModelFileReader.cxx
   itkBiomechanicalModelFileWriter.cxx

@@ -16,6 +16,7 @@ set(DBM_GTESTS
   itkSymmetricAffineICPRegistrationGTest.cxx
   itkTensorMassStiffnessGTest.cxx
   itkTensorMassDeformableMeshFilterGTest.cxx
+  itkVentricularFunctionGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.

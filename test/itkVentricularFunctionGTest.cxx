@@ -1,0 +1,364 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+// VentricularFunction (cavity, sections, slabs, long axis, volume curve) and MyocardialStrainFilter (per
+// tetrahedron F, E, local-frame components, stress, segment means).
+
+#include "dbmTestHelpers.h"
+#include "itkCardiacPhantom.h"
+#include "itkLeftVentricleModelSource.h"
+#include "itkMyocardialStrainFilter.h"
+#include "itkVentricularFunction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace
+{
+using ModelType = itk::BiomechanicalModel;
+using VF = itk::VentricularFunction;
+using Vector3 = itk::TensorMassStiffness::Vector3;
+using Matrix3 = itk::TensorMassStiffness::Matrix3;
+
+ModelType::Pointer
+GenericModel(unsigned int layers = 24, unsigned int sectors = 24)
+{
+  auto source = itk::LeftVentricleModelSource::New();
+  source->SetNumberOfLongitudinalLayers(layers);
+  source->SetNumberOfCircumferentialSectors(sectors);
+  source->Update();
+  ModelType::Pointer model = source->GetOutput();
+  model->DisconnectPipeline();
+  return model;
+}
+
+// The model moved by x -> M x + t (a copy).
+ModelType::Pointer
+Transformed(const ModelType * model, const Matrix3 & M, const Vector3 & t)
+{
+  auto out = ModelType::New();
+  out->DeepCopy(model);
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    const auto    p = model->GetPoint(v);
+    const Vector3 q = M * Vector3(p[0], p[1], p[2]) + t;
+    out->SetPoint(v, ModelType::PointType(q.data()));
+  }
+  return out;
+}
+
+VF::VectorType
+Unit(double x, double y, double z)
+{
+  VF::VectorType v;
+  v[0] = x;
+  v[1] = y;
+  v[2] = z;
+  v.Normalize();
+  return v;
+}
+
+VF::PointType
+Point(double x, double y, double z)
+{
+  VF::PointType p;
+  p[0] = x;
+  p[1] = y;
+  p[2] = z;
+  return p;
+}
+} // namespace
+
+TEST(VentricularFunction, SectionsIntegrateToTheCavityVolume)
+{
+  // Cavalieri: the integral of the section areas along any direction is the volume computed by the divergence
+  // theorem; and the volume below a plane grows with the section area as its derivative.
+  const auto                         model = GenericModel();
+  const itk::TetrahedralMeshTopology topology(model);
+  const double                       volume = VF::CavityVolume(model, topology);
+  for (const auto & normal : { Unit(0, 0, 1), Unit(0.3, -0.2, 1.0) })
+  {
+    const auto   surface = VF::ClosedCavitySurface(model, topology);
+    const double lo = -60.0, hi = 40.0;
+    const int    n = 4000;
+    double       integral = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      const double h = lo + (hi - lo) * (i + 0.5) / n;
+      integral += VF::SectionArea(surface, Point(0, 0, 0) + normal * h, normal) * (hi - lo) / n;
+    }
+    EXPECT_NEAR(integral / volume, 1.0, 2e-4) << normal;
+    EXPECT_NEAR(VF::VolumeBelowPlane(surface, Point(0, 0, 0) + normal * hi, normal) / volume, 1.0, 1e-12);
+    EXPECT_NEAR(VF::VolumeBelowPlane(surface, Point(0, 0, 0) + normal * lo, normal), 0.0, 1e-9);
+    const double h = -12.3, dh = 1e-3;
+    const double derivative = (VF::VolumeBelowPlane(surface, Point(0, 0, 0) + normal * (h + dh), normal) -
+                               VF::VolumeBelowPlane(surface, Point(0, 0, 0) + normal * (h - dh), normal)) /
+                              (2 * dh);
+    EXPECT_NEAR(derivative, VF::SectionArea(surface, Point(0, 0, 0) + normal * h, normal), 1e-4 * derivative);
+    // The slab between two planes is the difference of the two half-spaces and the integral of the sections.
+    double slabIntegral = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      const double z = -20.0 + 30.0 * (i + 0.5) / n;
+      slabIntegral += VF::SectionArea(surface, Point(0, 0, 0) + normal * z, normal) * 30.0 / n;
+    }
+    EXPECT_NEAR(VF::CavityVolumeInSlab(model, topology, Point(0, 0, 0), normal, -20.0, 10.0) / slabIntegral, 1.0, 2e-4);
+  }
+}
+
+TEST(VentricularFunction, SectionAreaIsThatOfTheInscribedPolygonOfTheSpheroid)
+{
+  // A plane z = h crosses the endocardium, a spheroid (rs, rl) between two rings of vertices; at a ring's
+  // height the section is the regular polygon of 24 sides inscribed in the circle of radius
+  // rs sqrt(1 - h^2 / rl^2): area (n / 2) r^2 sin(2 pi / n).
+  const auto                         model = GenericModel();
+  const itk::TetrahedralMeshTopology topology(model);
+  auto                               source = itk::LeftVentricleModelSource::New();
+  const double                       rs = source->GetEndocardialShortRadius(), rl = source->GetEndocardialLongRadius();
+  const double                       base = source->GetBaseHeight();
+  const double                       thetaBase = std::acos(-base / rl);
+  for (const unsigned int ring : { 6u, 12u, 18u })
+  {
+    const double theta = thetaBase * ring / 24.0;
+    const double h = -rl * std::cos(theta);
+    const double r = rs * std::sin(theta);
+    const double polygon = 12.0 * r * r * std::sin(2.0 * M_PI / 24.0);
+    EXPECT_NEAR(VF::CavitySectionArea(model, topology, Point(0, 0, h), Unit(0, 0, 1)) / polygon, 1.0, 1e-9);
+  }
+  // A rigid motion of the model and of the plane changes nothing; the section's orientation does not matter.
+  const Matrix3 R = Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vector3 t(40, -25, 110);
+  const auto    moved = Transformed(model, R, t);
+  const Vector3 n = R * Vector3(0.1, 0.2, 1.0).normalized();
+  const Vector3 o = R * Vector3(0, 0, -5) + t;
+  const double  a = VF::CavitySectionArea(model, topology, Point(0, 0, -5), Unit(0.1, 0.2, 1.0));
+  EXPECT_NEAR(VF::CavitySectionArea(moved, topology, Point(o[0], o[1], o[2]), Unit(n[0], n[1], n[2])) / a, 1.0, 1e-12);
+  EXPECT_NEAR(
+    VF::CavitySectionArea(moved, topology, Point(o[0], o[1], o[2]), Unit(-n[0], -n[1], -n[2])) / a, 1.0, 1e-12);
+}
+
+TEST(VentricularFunction, LongAxisIsTheAxisOfTheSpheroidFromApexToBase)
+{
+  // The generic cavity is a truncated spheroid about +z: its inertia axis is z, oriented to the base, through
+  // the centroid z = integral z A(z) dz / V, A(z) = pi rs^2 (1 - z^2 / rl^2) (here on the 48-layer model,
+  // whose cavity is within 0.33 % of the smooth one).
+  const auto                         model = GenericModel(48, 48);
+  const itk::TetrahedralMeshTopology topology(model);
+  const double                       rl = 50.0, zb = 30.0;
+  const auto                         moment = [&](double z, int k) {
+    return std::pow(z, k + 1) / (k + 1) - std::pow(z, k + 3) / ((k + 3) * rl * rl);
+  };
+  const double centroid = (moment(zb, 1) - moment(-rl, 1)) / (moment(zb, 0) - moment(-rl, 0));
+  auto         axis = VF::ComputeLongAxis(model, topology);
+  EXPECT_GT(axis.Direction[2], 1.0 - 1e-9);
+  EXPECT_NEAR(axis.Centre[0], 0.0, 1e-6);
+  EXPECT_NEAR(axis.Centre[1], 0.0, 1e-6);
+  EXPECT_NEAR(axis.Centre[2], centroid, 0.1);
+  EXPECT_LT(axis.PrincipalMoments[1], 0.8 * axis.PrincipalMoments[2]);
+  // Moved rigidly, the axis moves with it.
+  const Matrix3 R = Eigen::AngleAxisd(2.0, Vector3(-1, 0.5, 0.2).normalized()).toRotationMatrix();
+  const Vector3 t(-7, 3, 90);
+  const auto    moved = VF::ComputeLongAxis(Transformed(model, R, t), topology);
+  const Vector3 d = R * Vector3(0, 0, 1), c = R * Vector3(axis.Centre[0], axis.Centre[1], axis.Centre[2]) + t;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    EXPECT_NEAR(moved.Direction[i], d[i], 1e-9);
+    EXPECT_NEAR(moved.Centre[i], c[i], 1e-9);
+  }
+}
+
+TEST(VentricularFunction, MassAndVolumeCurve)
+{
+  const auto model = GenericModel();
+  auto       source = itk::LeftVentricleModelSource::New();
+  EXPECT_NEAR(VF::MyocardiumVolume(model) / source->GetAnalyticMyocardiumVolume(), 1.0, 0.013);
+  EXPECT_DOUBLE_EQ(VF::MyocardialMass(model), VF::MyocardiumVolume(model) * 1.05 / 1000.0);
+  const auto s = VF::SummarizeVolumeCurve({ 100.0, 120.0, 90.0, 50.0, 60.0, 110.0 });
+  EXPECT_EQ(s.EndDiastolicFrame, 1u);
+  EXPECT_EQ(s.EndSystolicFrame, 3u);
+  EXPECT_DOUBLE_EQ(s.EndDiastolicVolume, 120.0);
+  EXPECT_DOUBLE_EQ(s.EndSystolicVolume, 50.0);
+  EXPECT_DOUBLE_EQ(s.StrokeVolume, 70.0);
+  EXPECT_DOUBLE_EQ(s.EjectionFraction, 70.0 / 120.0);
+  std::string text = dbm_test::ExceptionText([] { VF::SummarizeVolumeCurve({ 100.0 }); });
+  EXPECT_NE(text.find("1 frame(s)"), std::string::npos) << text;
+  text = dbm_test::ExceptionText([] { VF::SummarizeVolumeCurve({ 100.0, std::nan("") }); });
+  EXPECT_NE(text.find("frame 1 has volume nan"), std::string::npos) << text;
+  auto untagged = ModelType::New();
+  untagged->DeepCopy(model);
+  untagged->RemovePointArray(ModelType::SurfaceTagName);
+  text = dbm_test::ExceptionText([&] { VF::CavityVolume(untagged, itk::TetrahedralMeshTopology(untagged)); });
+  EXPECT_NE(text.find("no vertex tagged both EndocardiumLV and Base"), std::string::npos) << text;
+  text = dbm_test::ExceptionText(
+    [&] { VF::CavitySectionArea(model, itk::TetrahedralMeshTopology(model), Point(0, 0, 0), Unit(0, 0, 1) * 2.0); });
+  EXPECT_NE(text.find("must be a unit vector"), std::string::npos) << text;
+}
+
+TEST(MyocardialStrainFilter, HomogeneousDeformationIsExactInEveryTetrahedron)
+{
+  const auto model = GenericModel(12, 16);
+  Matrix3    F0;
+  F0 << 1.1, 0.05, -0.02, 0.03, 0.92, 0.04, -0.01, 0.06, 1.04;
+  const Vector3 shift(3, -2, 5);
+  auto          filter = itk::MyocardialStrainFilter::New();
+  filter->SetInput(Transformed(model, F0, shift));
+  filter->SetReference(model);
+  itk::MyocardialStrainFilter::Material m = itk::MyocardialStrainFilter::Material::Isotropic(10.0, 0.4);
+  filter->SetMaterials({ m });
+  itk::MyocardialStrainFilter::VectorType direction;
+  direction[0] = 0.0;
+  direction[1] = 2.0;
+  direction[2] = 0.0;
+  filter->SetDirection(direction);
+  filter->Update();
+  const ModelType * out = filter->GetOutput();
+  const Matrix3     E = 0.5 * (F0.transpose() * F0 - Matrix3::Identity());
+  const Matrix3     sigma0 =
+    itk::TensorMassStiffness::Stress(m, Vector3::Zero(), 0.5 * (F0 + F0.transpose()) - Matrix3::Identity());
+  const auto axis = filter->GetLongAxis();
+  EXPECT_GT(axis.Direction[2], 1.0 - 1e-9);
+  const auto & gradient = out->GetCellArray("DeformationGradient");
+  const auto & strain = out->GetCellArray("GreenLagrangeStrain");
+  const auto & stress = out->GetCellArray("Stress");
+  double       worst = 0.0;
+  for (itk::IdentifierType c = 0; c < out->GetNumberOfCells(); ++c)
+  {
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+      {
+        worst = std::max(worst, std::abs(gradient(c, 3 * i + j) - F0(i, j)));
+        worst = std::max(worst, std::abs(strain(c, 3 * i + j) - E(i, j)));
+        worst = std::max(worst, std::abs(stress(c, 3 * i + j) - sigma0(i, j)) / 10.0);
+      }
+    // Local frame at the barycentre of the reference tetrahedron: e_l = z, e_r horizontal from the axis.
+    const auto tet = model->GetTetrahedra()[c];
+    Vector3    b = Vector3::Zero();
+    for (const auto v : tet)
+      b += 0.25 * Vector3(model->GetPoint(v)[0], model->GetPoint(v)[1], model->GetPoint(v)[2]);
+    const Vector3 er = Vector3(b[0], b[1], 0).normalized(), el(0, 0, 1), ec = el.cross(er);
+    if (Vector3(b[0], b[1], 0).norm() > 1e-6)
+    {
+      EXPECT_NEAR(out->GetCellArray("RadialStrain")(c), er.dot(E * er), 1e-9);
+      EXPECT_NEAR(out->GetCellArray("CircumferentialStrain")(c), ec.dot(E * ec), 1e-9);
+    }
+    EXPECT_NEAR(out->GetCellArray("LongitudinalStrain")(c), E(2, 2), 1e-9);
+    EXPECT_NEAR(out->GetCellArray("DirectionalStrain")(c), E(1, 1), 1e-12);
+    const auto    f = model->GetFibreDirection(c);
+    const Vector3 a = Vector3(f[0], f[1], f[2]).normalized();
+    EXPECT_NEAR(out->GetCellArray("FibreStrain")(c), a.dot(E * a), 1e-9);
+    EXPECT_NEAR(out->GetCellArray("FibreStress")(c), a.dot(sigma0 * a), 1e-8);
+  }
+  EXPECT_LT(worst, 1e-10);
+  // The global means of a homogeneous longitudinal strain are that strain; every AHA segment is there.
+  EXPECT_NEAR(filter->GetGlobalMeans().Longitudinal, E(2, 2), 1e-9);
+  EXPECT_EQ(filter->GetSegmentMeans().size(), 17u);
+  EXPECT_NEAR(filter->GetGlobalMeans().Volume, VF::MyocardiumVolume(model), 1e-6);
+  // Other meshes are errors.
+  filter->SetReference(GenericModel(12, 12));
+  const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("is not the reference mesh"), std::string::npos) << text;
+}
+
+TEST(MyocardialStrainFilter, ExactPhantomMotionGivesTheExactStrainToTheDiscretisationError)
+{
+  // A model of the phantom's own end-diastolic myocardium (circular sections, its radii, placed on its axis),
+  // each vertex moved by the phantom's exact map to end-systole: the piecewise-constant strain of the linear
+  // tetrahedra against the exact Green-Lagrange strain at the barycentres, in the same local frame.
+  auto phantom = itk::CardiacPhantom::New();
+  phantom->SetEllipticity(1.0);
+  phantom->SetPapillaryMuscles(false);
+  const double phase = phantom->GetEndSystolicPhase();
+  double       worstMean[2] = { 0.0, 0.0 };
+  for (const unsigned int refine : { 1u, 2u })
+  {
+    auto source = itk::LeftVentricleModelSource::New();
+    source->SetEndocardialShortRadius(phantom->GetEndocardialShortRadius());
+    source->SetEndocardialLongRadius(phantom->GetEndocardialLongRadius());
+    source->SetEpicardialShortRadius(phantom->GetEpicardialShortRadius());
+    source->SetEpicardialLongRadius(phantom->GetEpicardialLongRadius());
+    source->SetBaseHeight(phantom->GetBaseHeight());
+    source->SetNumberOfLongitudinalLayers(24 * refine);
+    source->SetNumberOfCircumferentialSectors(24 * refine);
+    source->SetNumberOfTransmuralLayers(3 * refine);
+    source->Update();
+    // Frame of the phantom: its axis is z, and the model's x axis is the frame's (any, by symmetry).
+    const auto axis = phantom->GetLongAxis();
+    Vector3    ez(axis[0], axis[1], axis[2]);
+    Vector3    ex = (Vector3::UnitX() - ez * ez.x()).normalized();
+    Vector3    ey = ez.cross(ex);
+    Matrix3    R;
+    R.col(0) = ex;
+    R.col(1) = ey;
+    R.col(2) = ez;
+    const Vector3 centre(phantom->GetCenter()[0], phantom->GetCenter()[1], phantom->GetCenter()[2]);
+    const auto    reference = Transformed(source->GetOutput(), R, centre);
+    auto          deformed = ModelType::New();
+    deformed->DeepCopy(reference);
+    for (itk::IdentifierType v = 0; v < reference->GetNumberOfPoints(); ++v)
+      deformed->SetPoint(v, phantom->MapToPhase(reference->GetPoint(v), phase));
+    auto filter = itk::MyocardialStrainFilter::New();
+    filter->SetInput(deformed);
+    filter->SetReference(reference);
+    filter->Update();
+    const ModelType *                    out = filter->GetOutput();
+    const auto                           frame = filter->GetLongAxis();
+    const Vector3                        el(frame.Direction[0], frame.Direction[1], frame.Direction[2]);
+    const Vector3                        c0(frame.Centre[0], frame.Centre[1], frame.Centre[2]);
+    std::map<int, std::array<double, 4>> exact; // volume-weighted Err, Ecc, Ell and volume per segment
+    const auto                           X = itk::TetrahedralMeshTopology::GetPositions(reference);
+    const auto                           tets = reference->GetTetrahedra();
+    for (itk::IdentifierType c = 0; c < tets.size(); ++c)
+    {
+      ModelType::PointType b;
+      b.Fill(0.0);
+      for (const auto v : tets[c])
+        for (unsigned int d = 0; d < 3; ++d)
+          b[d] += 0.25 * X[v][d];
+      const auto Eexact = phantom->GetGreenLagrangeStrain(b, phase);
+      Matrix3    E;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = 0; j < 3; ++j)
+          E(i, j) = Eexact(i, j);
+      const Vector3 bb(b[0], b[1], b[2]);
+      Vector3       er = (bb - c0) - el * el.dot(bb - c0);
+      er.normalize();
+      const Vector3 ec = el.cross(er);
+      const double  volume =
+        itk::TetrahedronGeometry::SignedVolume(X[tets[c][0]], X[tets[c][1]], X[tets[c][2]], X[tets[c][3]]);
+      auto & e = exact[out->GetRegionLabel(c)];
+      e[0] += volume * er.dot(E * er);
+      e[1] += volume * ec.dot(E * ec);
+      e[2] += volume * el.dot(E * el);
+      e[3] += volume;
+    }
+    for (const auto & s : filter->GetSegmentMeans())
+    {
+      const auto & e = exact[s.first];
+      const double d[3] = { s.second.Radial - e[0] / e[3],
+                            s.second.Circumferential - e[1] / e[3],
+                            s.second.Longitudinal - e[2] / e[3] };
+      for (const double x : d)
+        worstMean[refine - 1] = std::max(worstMean[refine - 1], std::abs(x));
+    }
+    std::cout << "refinement " << refine << ": " << tets.size() << " tetrahedra, largest segment-mean error "
+              << worstMean[refine - 1] << std::endl;
+  }
+  EXPECT_LT(worstMean[0], 0.02);
+  EXPECT_LT(worstMean[1], 0.75 * worstMean[0]); // first order: halving the size about halves the error
+}
