@@ -1,8 +1,9 @@
 # The only place that lists the ITK modules this module depends on. The top-level
 # CMakeLists.txt reads it in all three build modes (inside ITK's tree, against an ITK
 # build tree, standalone against an installed ITK).
-get_filename_component(MY_CURRENT_DIR "${CMAKE_CURRENT_LIST_FILE}" PATH)
-file(READ "${MY_CURRENT_DIR}/README.md" DOCUMENTATION)
+set(DOCUMENTATION "Volumetric biomechanical models of the heart (linear tetrahedra with regions, fibres and \
+materials) that segment and track 4D cardiac images: rasterization, Voronoi label fill, symmetric affine ICP, \
+tensor-mass deformable model, temporal tracking and cardiac function, after Sermesant et al. 2003.")
 
 itk_module(DeformableBiomechanicalModels
   ENABLE_SHARED
@@ -13,6 +14,10 @@ itk_module(DeformableBiomechanicalModels
     ITKEigen3
     ITKImageFunction
     ITKTransform
+    ITKIOImageBase
+    ITKIOGDCM
+  PRIVATE_DEPENDS
+    ITKGDCM
   COMPILE_DEPENDS
     ITKImageSources
   TEST_DEPENDS
@@ -20,10 +25,8 @@ itk_module(DeformableBiomechanicalModels
     ITKGoogleTest
     ITKDistanceMap
     ITKIOMeshVTK
-    ITKIOImageBase
     ITKIOMeta
     ITKIONIFTI
-    ITKIOGDCM
     ITKIOTransformBase
     ITKIOTransformInsightLegacy
   FACTORY_NAMES

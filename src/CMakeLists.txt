@@ -7,6 +7,7 @@ set(DeformableBiomechanicalModels_SRCS
   itkCardiacPhantom.cxx
   itkVentricularFunction.cxx
   itkMyocardialStrainFilter.cxx
+  itkCineStudyIndex.cxx
   itkVTKUnstructuredGridConversion.cxx
   itkBiomechanicalModelFileReader.cxx
   itkBiomechanicalModelFileWriter.cxx

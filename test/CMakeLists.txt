@@ -17,6 +17,7 @@ set(DBM_GTESTS
   itkTensorMassStiffnessGTest.cxx
   itkTensorMassDeformableMeshFilterGTest.cxx
   itkVentricularFunctionGTest.cxx
+  itkCineImageSeriesReaderGTest.cxx
   )
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.
