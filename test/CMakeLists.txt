@@ -17,8 +17,13 @@ set(DBM_GTESTS
   itkTensorMassStiffnessGTest.cxx
   itkTensorMassDeformableMeshFilterGTest.cxx
   itkVentricularFunctionGTest.cxx
+  itkTemporalMeshTrackerGTest.cxx
   itkCineImageSeriesReaderGTest.cxx
   )
+
+# Developers' own experiments: extra test sources built into the same driver (not part of the suite).
+set(DBM_EXTRA_TESTS "" CACHE STRING "Extra GoogleTest sources to build into the test driver (local experiments)")
+list(APPEND DBM_GTESTS ${DBM_EXTRA_TESTS})
 
 # Tests that read ../shared/data find it through this definition and skip when it is absent.
 get_filename_component(DBM_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)

@@ -1,0 +1,471 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkTemporalMeshTracker_hxx
+#define itkTemporalMeshTracker_hxx
+
+#include "itkTemporalMeshTracker.h"
+
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkTetrahedralMeshTopology.h"
+#include "itkTetrahedronGeometry.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace itk
+{
+template <typename TImage4D>
+TemporalMeshTracker<TImage4D>::TemporalMeshTracker()
+  : m_Registration(RegistrationType::New())
+  , m_DeformableFilter(DeformableFilterType::New())
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->AddRequiredInputName("Image");
+  this->SetNumberOfRequiredOutputs(1);
+  this->SetNthOutput(0, this->MakeOutput(0));
+  // Myocardium is nearly incompressible: with nu = 0.45 the circumferential shortening of systole thickens the
+  // wall, as in the heart, instead of shrinking the myocardium's volume.
+  m_DeformableFilter->SetMaterials({ DeformableFilterType::Material::Isotropic(1.0, 0.45) });
+}
+
+template <typename TImage4D>
+DataObject::Pointer
+TemporalMeshTracker<TImage4D>::MakeOutput(DataObjectPointerArraySizeType)
+{
+  return ModelType::New().GetPointer();
+}
+
+template <typename TImage4D>
+void
+TemporalMeshTracker<TImage4D>::SetInput(const ModelType * model)
+{
+  this->ProcessObject::SetNthInput(0, const_cast<ModelType *>(model));
+}
+
+template <typename TImage4D>
+auto
+TemporalMeshTracker<TImage4D>::GetInput() const -> const ModelType *
+{
+  return dynamic_cast<const ModelType *>(this->ProcessObject::GetInput(0));
+}
+
+template <typename TImage4D>
+auto
+TemporalMeshTracker<TImage4D>::GetOutput(unsigned int frame) -> ModelType *
+{
+  // Outputs exist before the number of frames is known, so that a downstream filter can be connected first;
+  // GenerateOutputInformation rejects one beyond the sequence.
+  const auto count = this->GetNumberOfIndexedOutputs();
+  if (frame >= count)
+  {
+    this->SetNumberOfIndexedOutputs(frame + 1);
+    for (DataObjectPointerArraySizeType i = count; i <= frame; ++i)
+    {
+      this->SetNthOutput(i, this->MakeOutput(i));
+    }
+  }
+  return static_cast<ModelType *>(this->ProcessObject::GetOutput(frame));
+}
+
+template <typename TImage4D>
+void
+TemporalMeshTracker<TImage4D>::SetInitialTransform(const TransformType * transform)
+{
+  m_InitialTransform = transform;
+  this->Modified();
+}
+
+template <typename TImage4D>
+unsigned int
+TemporalMeshTracker<TImage4D>::GetNumberOfFrames() const
+{
+  const SequenceType * image = this->GetImage();
+  return image ? static_cast<unsigned int>(image->GetLargestPossibleRegion().GetSize(3)) : 0u;
+}
+
+template <typename TImage4D>
+ModifiedTimeType
+TemporalMeshTracker<TImage4D>::GetMTime() const
+{
+  // The owned stages and their boundary searches are parameters of this filter.
+  ModifiedTimeType t = Superclass::GetMTime();
+  t = std::max(t, m_Registration->GetMTime());
+  t = std::max(t, m_Registration->GetModifiableBoundarySearch()->GetMTime());
+  t = std::max(t, m_DeformableFilter->GetMTime());
+  t = std::max(t, m_DeformableFilter->GetModifiableBoundarySearch()->GetMTime());
+  return t;
+}
+
+template <typename TImage4D>
+void
+TemporalMeshTracker<TImage4D>::GenerateOutputInformation()
+{
+  const SequenceType * image = this->GetImage();
+  const ModelType *    input = this->GetInput();
+  if (image == nullptr || input == nullptr)
+  {
+    itkExceptionMacro("a model (input 0) and a 4D image are needed");
+  }
+  const unsigned int frames = this->GetNumberOfFrames();
+  if (frames == 0)
+  {
+    itkExceptionMacro("the 4D image has no frame (size " << image->GetLargestPossibleRegion().GetSize() << ")");
+  }
+  if (m_StartFrame >= frames)
+  {
+    itkExceptionMacro("start frame " << m_StartFrame << " is beyond the sequence's " << frames << " frames");
+  }
+  if (!m_BasePlanes.empty() && m_BasePlanes.size() != frames)
+  {
+    itkExceptionMacro(<< m_BasePlanes.size() << " base planes given for a sequence of " << frames << " frames");
+  }
+  if (this->GetNumberOfIndexedOutputs() > frames)
+  {
+    itkExceptionMacro("output " << this->GetNumberOfIndexedOutputs() - 1 << " was requested but the sequence has "
+                                << frames << " frames");
+  }
+  (void)this->GetOutput(frames - 1);
+  for (unsigned int t = 0; t < frames; ++t)
+  {
+    this->GetOutput(t)->CopyInformation(input);
+  }
+}
+
+template <typename TImage4D>
+auto
+TemporalMeshTracker<TImage4D>::FrameRegion(unsigned int frame) const -> typename SequenceType::RegionType
+{
+  typename SequenceType::RegionType region = this->GetImage()->GetLargestPossibleRegion();
+  region.SetIndex(3, region.GetIndex(3) + static_cast<IndexValueType>(frame));
+  region.SetSize(3, 1);
+  return region;
+}
+
+template <typename TImage4D>
+void
+TemporalMeshTracker<TImage4D>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion(); // the model: all of it
+  // The image: only the start frame here; GenerateData brings the others one at a time.
+  if (auto * image = const_cast<SequenceType *>(this->GetImage()))
+  {
+    if (m_StartFrame < this->GetNumberOfFrames())
+    {
+      image->SetRequestedRegion(this->FrameRegion(m_StartFrame));
+    }
+  }
+}
+
+template <typename TImage4D>
+auto
+TemporalMeshTracker<TImage4D>::ExtractFrame(unsigned int t) -> typename FrameType::Pointer
+{
+  auto *     sequence = const_cast<SequenceType *>(this->GetImage());
+  const auto region = this->FrameRegion(t);
+  sequence->SetRequestedRegion(region);
+  sequence->PropagateRequestedRegion();
+  sequence->UpdateOutputData();
+  if (!sequence->GetBufferedRegion().IsInside(region))
+  {
+    itkExceptionMacro("frame " << t << " is not available: buffered region " << sequence->GetBufferedRegion());
+  }
+  const auto & direction = sequence->GetDirection();
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    if (direction(i, 3) != 0.0 || direction(3, i) != 0.0)
+    {
+      itkExceptionMacro("the 4D image's direction couples time and space: " << direction);
+    }
+  }
+  auto                              frame = FrameType::New();
+  typename FrameType::RegionType    frameRegion;
+  typename FrameType::SpacingType   spacing;
+  typename FrameType::PointType     origin;
+  typename FrameType::DirectionType frameDirection;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    frameRegion.SetIndex(i, region.GetIndex(i));
+    frameRegion.SetSize(i, region.GetSize(i));
+    spacing[i] = sequence->GetSpacing()[i];
+    origin[i] = sequence->GetOrigin()[i];
+    for (unsigned int j = 0; j < 3; ++j)
+    {
+      frameDirection(i, j) = direction(i, j);
+    }
+  }
+  frame->SetRegions(frameRegion);
+  frame->SetSpacing(spacing);
+  frame->SetOrigin(origin);
+  frame->SetDirection(frameDirection);
+  frame->Allocate();
+  // Both iterate x fastest, then y, z; the region has one time sample.
+  ImageRegionConstIterator<SequenceType> in(sequence, region);
+  ImageRegionIterator<FrameType>         out(frame, frameRegion);
+  for (; !in.IsAtEnd(); ++in, ++out)
+  {
+    out.Set(in.Get());
+  }
+  return frame;
+}
+
+template <typename TImage4D>
+auto
+TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * frame, const PositionsType & rest,
+                                   unsigned int t) -> ModelPointer
+{
+  m_DeformableFilter->SetInput(model);
+  m_DeformableFilter->SetImage(frame);
+  m_DeformableFilter->SetRestPositions(rest);
+  if (!m_BasePlanes.empty())
+  {
+    m_DeformableFilter->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
+  }
+  try
+  {
+    m_DeformableFilter->Update();
+  }
+  catch (const ProcessAborted &)
+  {
+    throw;
+  }
+  catch (const ExceptionObject & e)
+  {
+    itkExceptionMacro("frame " << t << ", local fit: " << e.GetDescription());
+  }
+  m_IterationsPerFrame[t] += m_DeformableFilter->GetNumberOfIterations();
+  if (m_DeformableFilter->GetNumberOfIterations() >= m_DeformableFilter->GetMaximumNumberOfIterations())
+  {
+    m_FramesAtIterationCap.push_back(t);
+  }
+  auto result = ModelType::New();
+  result->DeepCopy(m_DeformableFilter->GetOutput());
+  return result;
+}
+
+template <typename TImage4D>
+auto
+TemporalMeshTracker<TImage4D>::Track(const ModelType * previous, const PositionsType & startRest,
+                                     const FrameType * frame, unsigned int t) -> ModelPointer
+{
+  const ModelType * start = previous;
+  ModelPointer      registered;
+  PositionsType     rest = m_RestShapeMode == RestShapeModeType::StartFrame ? startRest : PositionsType();
+  if (m_GlobalRegistration)
+  {
+    m_Registration->SetInput(previous);
+    m_Registration->SetImage(frame);
+    m_Registration->SetInitialTransform(nullptr);
+    try
+    {
+      m_Registration->Update();
+    }
+    catch (const ExceptionObject & e)
+    {
+      itkExceptionMacro("frame " << t << ", global registration: " << e.GetDescription());
+    }
+    registered = ModelType::New();
+    registered->DeepCopy(m_Registration->GetOutput());
+    start = registered;
+    // The start shape moves with the global transform, so that the elastic energy sees only local deformation.
+    const auto * transform = m_Registration->GetTransform();
+    for (auto & p : rest)
+    {
+      p = transform->TransformPoint(p);
+    }
+  }
+  if (m_RestShapeMode == RestShapeModeType::PreviousFrame)
+  {
+    rest = TetrahedralMeshTopology::GetPositions(start);
+  }
+  return this->Fit(start, frame, rest, t);
+}
+
+template <typename TImage4D>
+void
+TemporalMeshTracker<TImage4D>::GenerateData()
+{
+  const ModelType *  input = this->GetInput();
+  const unsigned int N = this->GetNumberOfFrames();
+  const unsigned int s = m_StartFrame;
+  input->CheckTetrahedra();
+  input->CheckArraySizes();
+  m_IterationsPerFrame.assign(N, 0);
+  m_FramesAtIterationCap.clear();
+  m_FramesNotBlended.clear();
+  m_CycleClosureError = 0.0;
+
+  // Work units for progress: the start fit, N - 1 forward frames, and the backward pass (or its first frame).
+  const double total = 1.0 + (N - 1) + (N > 1 ? (m_BidirectionalTracking ? N - 1 : 1) : 0);
+  double       done = 0.0;
+  const auto   step = [&](PassType pass, unsigned int frame) {
+    m_CurrentPass = pass;
+    m_CurrentFrame = frame;
+    done += 1.0;
+    this->UpdateProgress(static_cast<float>(done / total));
+    this->InvokeEvent(IterationEvent());
+  };
+  const auto checkAbort = [&](unsigned int frame) {
+    if (this->GetAbortGenerateData())
+    {
+      ProcessAborted e(__FILE__, __LINE__);
+      e.SetDescription("TemporalMeshTracker aborted before frame " + std::to_string(frame));
+      throw e;
+    }
+  };
+
+  // The start frame: the input as it is, or registered and fitted from the initial transform.
+  ModelPointer startFit = ModelType::New();
+  {
+    auto frame = this->ExtractFrame(s);
+    if (m_InitialTransform)
+    {
+      m_Registration->SetInput(input);
+      m_Registration->SetImage(frame);
+      m_Registration->SetInitialTransform(m_InitialTransform);
+      try
+      {
+        m_Registration->Update();
+      }
+      catch (const ExceptionObject & e)
+      {
+        itkExceptionMacro("frame " << s << ", registration of the start frame: " << e.GetDescription());
+      }
+      auto registered = ModelType::New();
+      registered->DeepCopy(m_Registration->GetOutput());
+      startFit = this->Fit(registered, frame, TetrahedralMeshTopology::GetPositions(registered), s);
+    }
+    else
+    {
+      startFit->DeepCopy(input);
+    }
+  }
+  step(PassType::StartFrameFit, s);
+  const PositionsType startPositions = TetrahedralMeshTopology::GetPositions(startFit);
+
+  std::vector<ModelPointer> forward(N), backward(N);
+  forward[s] = startFit;
+  PositionsType startRest = startPositions;
+  for (unsigned int k = 1; k < N; ++k)
+  {
+    const unsigned int t = (s + k) % N;
+    checkAbort(t);
+    auto frame = this->ExtractFrame(t);
+    forward[t] = this->Track(forward[(t + N - 1) % N], startRest, frame, t);
+    step(PassType::Forward, t);
+  }
+  if (N > 1)
+  {
+    // Backward from the start frame: all of it when blending, else its first frame for the closure error.
+    startRest = startPositions;
+    backward[s] = startFit;
+    const unsigned int steps = m_BidirectionalTracking ? N - 1 : 1;
+    for (unsigned int k = 1; k <= steps; ++k)
+    {
+      const unsigned int t = (s + N - k) % N;
+      checkAbort(t);
+      auto frame = this->ExtractFrame(t);
+      backward[t] = this->Track(backward[(t + 1) % N], startRest, frame, t);
+      step(PassType::Backward, t);
+    }
+    const unsigned int last = (s + N - 1) % N;
+    const auto         a = TetrahedralMeshTopology::GetPositions(forward[last]);
+    const auto         b = TetrahedralMeshTopology::GetPositions(backward[last]);
+    for (SizeValueType v = 0; v < a.size(); ++v)
+    {
+      m_CycleClosureError += a[v].EuclideanDistanceTo(b[v]) / a.size();
+    }
+  }
+
+  // Outputs: the input's arrays, the frame's positions, the displacement from the start fit.
+  const auto tets = input->GetTetrahedra();
+  for (unsigned int t = 0; t < N; ++t)
+  {
+    const unsigned int k = (t + N - s) % N; // steps forward from the start
+    PositionsType      positions = TetrahedralMeshTopology::GetPositions(forward[t]);
+    if (m_BidirectionalTracking && k > 0 && N > 1)
+    {
+      const double  w = static_cast<double>(N - k) / N;
+      const auto    b = TetrahedralMeshTopology::GetPositions(backward[t]);
+      PositionsType blended(positions.size());
+      for (SizeValueType v = 0; v < positions.size(); ++v)
+      {
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          blended[v][d] = w * positions[v][d] + (1.0 - w) * b[v][d];
+        }
+      }
+      bool valid = true;
+      for (const auto & c : tets)
+      {
+        if (!(TetrahedronGeometry::SignedVolume(blended[c[0]], blended[c[1]], blended[c[2]], blended[c[3]]) > 0.0))
+        {
+          valid = false;
+          break;
+        }
+      }
+      if (valid)
+      {
+        positions = blended;
+      }
+      else
+      {
+        m_FramesNotBlended.push_back(t);
+        if (w < 0.5)
+        {
+          positions = b;
+        }
+      }
+    }
+    ModelType * output = this->GetOutput(t);
+    output->DeepCopy(input);
+    ModelDataArray & displacement = output->AddPointArray("Displacement", 3, ModelDataArray::ValueKind::Real);
+    for (SizeValueType v = 0; v < positions.size(); ++v)
+    {
+      output->SetPoint(v, positions[v]);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        displacement(v, d) = positions[v][d] - startPositions[v][d];
+      }
+    }
+    output->SetBufferedRegion(output->GetRequestedRegion());
+  }
+}
+
+template <typename TImage4D>
+void
+TemporalMeshTracker<TImage4D>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "StartFrame: " << m_StartFrame << std::endl;
+  os << indent
+     << "RestShapeMode: " << (m_RestShapeMode == RestShapeModeType::PreviousFrame ? "PreviousFrame" : "StartFrame")
+     << std::endl;
+  os << indent << "GlobalRegistration: " << m_GlobalRegistration << std::endl;
+  os << indent << "BidirectionalTracking: " << m_BidirectionalTracking << std::endl;
+  os << indent << "InitialTransform: " << (m_InitialTransform ? "set" : "none") << std::endl;
+  os << indent << "BasePlanes: " << m_BasePlanes.size() << std::endl;
+  os << indent << "CycleClosureError: " << m_CycleClosureError << " mm" << std::endl;
+  os << indent << "Registration:" << std::endl;
+  m_Registration->Print(os, indent.GetNextIndent());
+  os << indent << "DeformableFilter:" << std::endl;
+  m_DeformableFilter->Print(os, indent.GetNextIndent());
+}
+} // namespace itk
+
+#endif
