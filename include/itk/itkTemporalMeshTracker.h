@@ -202,11 +202,6 @@ private:
   using ModelPointer = typename ModelType::Pointer;
   using PositionsType = std::vector<ModelType::PointType>;
 
-  typename SequenceType::RegionType
-  FrameRegion(unsigned int frame) const;
-  /** Brings frame t from upstream (one frame requested) and copies it into a 3D image. */
-  typename FrameType::Pointer
-  ExtractFrame(unsigned int frame);
   /** The local fit of a frame from a model and a rest shape; its result, copied. */
   ModelPointer
   Fit(const ModelType * model, const FrameType * frame, const PositionsType & rest, unsigned int t);

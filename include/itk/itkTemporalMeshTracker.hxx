@@ -20,8 +20,7 @@
 
 #include "itkTemporalMeshTracker.h"
 
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
+#include "itkSequenceFrameExtractor.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
 
@@ -148,16 +147,6 @@ TemporalMeshTracker<TImage4D>::GenerateOutputInformation()
 }
 
 template <typename TImage4D>
-auto
-TemporalMeshTracker<TImage4D>::FrameRegion(unsigned int frame) const -> typename SequenceType::RegionType
-{
-  typename SequenceType::RegionType region = this->GetImage()->GetLargestPossibleRegion();
-  region.SetIndex(3, region.GetIndex(3) + static_cast<IndexValueType>(frame));
-  region.SetSize(3, 1);
-  return region;
-}
-
-template <typename TImage4D>
 void
 TemporalMeshTracker<TImage4D>::GenerateInputRequestedRegion()
 {
@@ -167,61 +156,9 @@ TemporalMeshTracker<TImage4D>::GenerateInputRequestedRegion()
   {
     if (m_StartFrame < this->GetNumberOfFrames())
     {
-      image->SetRequestedRegion(this->FrameRegion(m_StartFrame));
+      image->SetRequestedRegion(SequenceFrameExtractor<SequenceType>::FrameRegion(image, m_StartFrame));
     }
   }
-}
-
-template <typename TImage4D>
-auto
-TemporalMeshTracker<TImage4D>::ExtractFrame(unsigned int t) -> typename FrameType::Pointer
-{
-  auto *     sequence = const_cast<SequenceType *>(this->GetImage());
-  const auto region = this->FrameRegion(t);
-  sequence->SetRequestedRegion(region);
-  sequence->PropagateRequestedRegion();
-  sequence->UpdateOutputData();
-  if (!sequence->GetBufferedRegion().IsInside(region))
-  {
-    itkExceptionMacro("frame " << t << " is not available: buffered region " << sequence->GetBufferedRegion());
-  }
-  const auto & direction = sequence->GetDirection();
-  for (unsigned int i = 0; i < 3; ++i)
-  {
-    if (direction(i, 3) != 0.0 || direction(3, i) != 0.0)
-    {
-      itkExceptionMacro("the 4D image's direction couples time and space: " << direction);
-    }
-  }
-  auto                              frame = FrameType::New();
-  typename FrameType::RegionType    frameRegion;
-  typename FrameType::SpacingType   spacing;
-  typename FrameType::PointType     origin;
-  typename FrameType::DirectionType frameDirection;
-  for (unsigned int i = 0; i < 3; ++i)
-  {
-    frameRegion.SetIndex(i, region.GetIndex(i));
-    frameRegion.SetSize(i, region.GetSize(i));
-    spacing[i] = sequence->GetSpacing()[i];
-    origin[i] = sequence->GetOrigin()[i];
-    for (unsigned int j = 0; j < 3; ++j)
-    {
-      frameDirection(i, j) = direction(i, j);
-    }
-  }
-  frame->SetRegions(frameRegion);
-  frame->SetSpacing(spacing);
-  frame->SetOrigin(origin);
-  frame->SetDirection(frameDirection);
-  frame->Allocate();
-  // Both iterate x fastest, then y, z; the region has one time sample.
-  ImageRegionConstIterator<SequenceType> in(sequence, region);
-  ImageRegionIterator<FrameType>         out(frame, frameRegion);
-  for (; !in.IsAtEnd(); ++in, ++out)
-  {
-    out.Set(in.Get());
-  }
-  return frame;
 }
 
 template <typename TImage4D>
@@ -332,7 +269,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   // The start frame: the input as it is, or registered and fitted from the initial transform.
   ModelPointer startFit = ModelType::New();
   {
-    auto frame = this->ExtractFrame(s);
+    auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), s);
     if (m_InitialTransform)
     {
       m_Registration->SetInput(input);
@@ -365,7 +302,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   {
     const unsigned int t = (s + k) % N;
     checkAbort(t);
-    auto frame = this->ExtractFrame(t);
+    auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), t);
     forward[t] = this->Track(forward[(t + N - 1) % N], startRest, frame, t);
     step(PassType::Forward, t);
   }
@@ -379,7 +316,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
     {
       const unsigned int t = (s + N - k) % N;
       checkAbort(t);
-      auto frame = this->ExtractFrame(t);
+      auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), t);
       backward[t] = this->Track(backward[(t + 1) % N], startRest, frame, t);
       step(PassType::Backward, t);
     }
