@@ -19,6 +19,7 @@ set(DBM_GTESTS
   itkVentricularFunctionGTest.cxx
   itkTemporalMeshTrackerGTest.cxx
   itkCineImageSeriesReaderGTest.cxx
+  itkLeftVentricleInitializerGTest.cxx
   )
 
 # Developers' own experiments: extra test sources built into the same driver (not part of the suite).

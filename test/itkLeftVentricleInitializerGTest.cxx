@@ -1,0 +1,289 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "dbmSunnybrook.h"
+#include "dbmTestHelpers.h"
+#include "itkCardiacPhantomImageSource.h"
+#include "itkLeftVentricleInitializer.h"
+#include "itkLeftVentricleModelSource.h"
+#include "itkVentricularFunction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace
+{
+using SequenceType = itk::Image<float, 4>;
+using SourceType = itk::CardiacPhantomImageSource<SequenceType>;
+using InitializerType = itk::LeftVentricleInitializer<SequenceType>;
+
+struct Case
+{
+  const char *                  Name;
+  SourceType::GridPresetType    Preset;
+  InitializerType::ModalityType Modality;
+  double                        Shift; // mm, the heart moved in the grid
+  double                        Tilt;  // degrees, the long axis turned away from the slices' normal
+  double                        Scale; // heart size
+};
+
+// The truncated spheroid's centroid along its axis (phantom frame): z = integral z A(z) dz / V over [-rl, zb].
+double
+CavityCentroid(double rl, double zb)
+{
+  const auto moment = [rl](double z, int k) {
+    return std::pow(z, k + 1) / (k + 1) - std::pow(z, k + 3) / ((k + 3) * rl * rl);
+  };
+  return (moment(zb, 1) - moment(-rl, 1)) / (moment(zb, 0) - moment(-rl, 0));
+}
+} // namespace
+
+class LeftVentricleInitializerOnThePhantom : public ::testing::TestWithParam<Case>
+{};
+
+TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
+{
+  const Case c = GetParam();
+  auto       source = SourceType::New();
+  auto *     phantom = source->GetModifiablePhantom();
+  phantom->SetEndocardialShortRadius(27.0 * c.Scale);
+  phantom->SetEndocardialLongRadius(52.0 * c.Scale);
+  phantom->SetEpicardialShortRadius(27.0 * c.Scale + 10.0);
+  phantom->SetEpicardialLongRadius(52.0 * c.Scale + 9.0);
+  phantom->SetBaseHeight(28.0 * c.Scale);
+  itk::Vector<double, 3> axis = phantom->GetLongAxis();
+  itk::Vector<double, 3> across;
+  across[0] = axis[1];
+  across[1] = -axis[0];
+  across[2] = 0.0;
+  across.Normalize();
+  const double tilt = c.Tilt * M_PI / 180.0;
+  phantom->SetLongAxis(axis * std::cos(tilt) + across * std::sin(tilt));
+  source->SetGridPreset(c.Preset); // slices planned on the untilted axis: the heart is tilted to them
+  auto centre = phantom->GetCenter();
+  centre[0] += c.Shift;
+  centre[1] -= 0.5 * c.Shift;
+  phantom->SetCenter(centre);
+  if (c.Preset == SourceType::GridPresetType::SPECT64)
+  {
+    source->SetNoise(SourceType::NoiseType::Gaussian);
+    source->SetSignalToNoiseRatio(10.0);
+  }
+  else
+  {
+    source->SetNoise(SourceType::NoiseType::Rician);
+    source->SetSignalToNoiseRatio(20.0);
+  }
+  source->SetShadingAmplitude(0.3);
+  if (c.Preset != SourceType::GridPresetType::SPECT64)
+  {
+    itk::Size<3> size = source->GetSize();
+    size[0] = size[1] = 128; // 166 mm around the heart: the scan's field of view cropped, to keep the test short
+    source->SetSizeKeepingCentre(size);
+  }
+  source->Update();
+  SequenceType::Pointer sequence = source->GetOutput();
+  sequence->DisconnectPipeline();
+  auto initializer = InitializerType::New();
+  initializer->SetSequence(sequence);
+  initializer->SetModality(c.Modality);
+  initializer->Compute();
+
+  // Exact: the cavity's centroid and axis, the end-diastolic volume, the ED and ES frames.
+  const double zc = CavityCentroid(phantom->GetEndocardialLongRadius(), phantom->GetBaseHeight());
+  const auto   trueCentre = phantom->GetCenter() + phantom->GetLongAxis() * zc;
+  const double centreError = initializer->GetCentre().EuclideanDistanceTo(trueCentre);
+  const double axisError = std::acos(std::min(1.0, initializer->GetLongAxis() * phantom->GetLongAxis())) * 180.0 / M_PI;
+  const double volumeError = initializer->GetEndDiastolicVolume() / phantom->GetCavityVolume(0.0) - 1.0;
+  unsigned int es = 0;
+  for (unsigned int t = 1; t < source->GetNumberOfFrames(); ++t)
+    if (phantom->GetCavityVolume(source->GetFramePhase(t)) < phantom->GetCavityVolume(source->GetFramePhase(es)))
+      es = t;
+  std::cout << c.Name << ": centre " << centreError << " mm (along the axis "
+            << (initializer->GetCentre() - trueCentre) * phantom->GetLongAxis() << "), axis " << axisError
+            << " deg, ED volume " << 100 * volumeError << " %, ED/ES " << initializer->GetEndDiastolicFrame() << "/"
+            << initializer->GetEndSystolicFrame() << " (exact 0/" << es << "), blood "
+            << initializer->GetBloodIntensity() << ", myocardium " << initializer->GetMyocardiumIntensity() << ", wall "
+            << initializer->GetWallThickness() << " mm, cavity " << initializer->GetEndocardialRadius() << " / "
+            << initializer->GetEndocardialLongRadius() << " / " << initializer->GetBaseHeight() << " mm (exact "
+            << phantom->GetEndocardialShortRadius() << " / " << phantom->GetEndocardialLongRadius() << " / "
+            << phantom->GetBaseHeight() << "), slices " << initializer->GetApicalSlice() << "-"
+            << initializer->GetBasalSlice() << std::endl;
+  // SPECT's voxels are 4.5 mm and its ring is open at the base, whose last sections are lost: there the centre is
+  // asked to within a voxel and a half (6.75 mm), not 3 mm.
+  const bool spect = c.Preset == SourceType::GridPresetType::SPECT64;
+  EXPECT_LT(centreError, spect ? 1.5 * 4.5 : 3.0);
+  EXPECT_LT(axisError, 10.0);
+  EXPECT_LT(std::abs(volumeError), 0.15);
+  EXPECT_EQ(initializer->GetEndDiastolicFrame(), 0u);
+  EXPECT_EQ(initializer->GetEndSystolicFrame(), es);
+  // Levels within 20 % of the tissues' (shading moves them about the mean by up to 15 %).
+  EXPECT_NEAR(
+    initializer->GetBloodIntensity() / source->GetTissueIntensity(itk::CardiacPhantom::Tissue::LVCavity), 1.0, 0.2);
+  EXPECT_NEAR(initializer->GetMyocardiumIntensity() /
+                source->GetTissueIntensity(itk::CardiacPhantom::Tissue::LVMyocardium),
+              1.0,
+              0.2);
+  // The generic model set up from the measurements holds the measured cavity, aligned to it.
+  auto model = itk::LeftVentricleModelSource::New();
+  initializer->ConfigureModelSource(model);
+  model->Update();
+  const auto transform = initializer->ComputeInitialTransform(model->GetOutput());
+  auto       moved = itk::BiomechanicalModel::New();
+  moved->DeepCopy(model->GetOutput());
+  for (itk::IdentifierType v = 0; v < moved->GetNumberOfPoints(); ++v)
+    moved->SetPoint(v, transform->TransformPoint(moved->GetPoint(v)));
+  const auto movedAxis = itk::VentricularFunction::ComputeLongAxis(moved, itk::TetrahedralMeshTopology(moved));
+  EXPECT_LT(std::acos(std::min(1.0, movedAxis.Direction * initializer->GetLongAxis())), 1e-6);
+  EXPECT_LT(movedAxis.Centre.EuclideanDistanceTo(trueCentre), spect ? 8.0 : 6.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+  Modalities, LeftVentricleInitializerOnThePhantom,
+  ::testing::Values(
+    Case{ "bFFE", SourceType::GridPresetType::BFFE256x256x18, InitializerType::ModalityType::BrightBloodMR, 0, 0, 1 },
+    Case{ "bFFE shifted tilted small",
+          SourceType::GridPresetType::BFFE256x256x18,
+          InitializerType::ModalityType::BrightBloodMR,
+          18,
+          12,
+          0.8 },
+    Case{ "black blood",
+          SourceType::GridPresetType::BlackBlood256x256x9,
+          InitializerType::ModalityType::BlackBloodMR,
+          0,
+          0,
+          1 },
+    Case{ "black blood shifted tilted large",
+          SourceType::GridPresetType::BlackBlood256x256x9,
+          InitializerType::ModalityType::BlackBloodMR,
+          -12,
+          8,
+          1.05 },
+    Case{ "SPECT", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 0, 0, 1 },
+    Case{ "SPECT shifted", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 10, 5, 0.9 }),
+  [](const ::testing::TestParamInfo<Case> & info) {
+    std::string name = info.param.Name;
+    for (auto & ch : name)
+      if (!std::isalnum(static_cast<unsigned char>(ch)))
+        ch = '_';
+    return name;
+  });
+
+TEST(LeftVentricleInitializer, FindsTheVentricleOfTheSunnybrookPatients)
+{
+  if (!dbm_sunnybrook::Available())
+  {
+    GTEST_SKIP() << "the Sunnybrook data are not at " << dbm_sunnybrook::Root();
+  }
+  for (const char * name : { "SCD0000101", "SCD0000201" })
+  {
+    const auto p = dbm_sunnybrook::Load(name);
+    auto       initializer = InitializerType::New();
+    initializer->SetSequence(p.Sequence);
+    initializer->Compute();
+    // The experts' cavity at ED: area-weighted centroid of the contours, and the line through their centroids.
+    const double                 sx = p.Sequence->GetSpacing()[0], sy = p.Sequence->GetSpacing()[1];
+    Eigen::Vector3d              centre = Eigen::Vector3d::Zero();
+    double                       total = 0;
+    std::vector<Eigen::Vector3d> centroids;
+    std::vector<double>          blood, myocardium;
+    for (const auto & contour : p.Endocardium)
+    {
+      if (contour.first.second != p.EndDiastolicPhase)
+        continue;
+      const unsigned int k = contour.first.first;
+      const auto         ac = dbm_sunnybrook::AreaAndCentroid(contour.second);
+      const auto         q = dbm_sunnybrook::Physical(p.Sequence, ac[1], ac[2], k);
+      centroids.emplace_back(q[0], q[1], q[2]);
+      centre += ac[0] * sx * sy * centroids.back();
+      total += ac[0] * sx * sy;
+      const auto epicardium = p.Epicardium.find(contour.first);
+      for (unsigned int y = 0; y < 256; ++y)
+        for (unsigned int x = 0; x < 256; ++x)
+        {
+          const float v = p.Sequence->GetPixel({ { x, y, k, p.EndDiastolicPhase } });
+          const bool  in = dbm_sunnybrook::Inside(contour.second, x, y);
+          if (in)
+            blood.push_back(v);
+          else if (epicardium != p.Epicardium.end() && dbm_sunnybrook::Inside(epicardium->second, x, y))
+            myocardium.push_back(v);
+        }
+    }
+    centre /= total;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto & c : centroids)
+      mean += c / centroids.size();
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const auto & c : centroids)
+      scatter += (c - mean) * (c - mean).transpose();
+    const Eigen::Vector3d expertAxis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(2);
+    const auto            median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    const Eigen::Vector3d found(initializer->GetCentre()[0], initializer->GetCentre()[1], initializer->GetCentre()[2]);
+    const Eigen::Vector3d axis(
+      initializer->GetLongAxis()[0], initializer->GetLongAxis()[1], initializer->GetLongAxis()[2]);
+    const double       centreError = (found - centre).norm();
+    const double       axisError = std::acos(std::min(1.0, std::abs(axis.dot(expertAxis)))) * 180.0 / M_PI;
+    const auto &       curve = initializer->GetBloodVolumeCurve();
+    const unsigned int ed = initializer->GetEndDiastolicFrame(), es = initializer->GetEndSystolicFrame();
+    std::cout << name << ": centre " << centreError << " mm, axis " << axisError << " deg, blood "
+              << initializer->GetBloodIntensity() << " (experts " << median(blood) << "), myocardium "
+              << initializer->GetMyocardiumIntensity() << " (" << median(myocardium) << "), ED/ES " << ed << "/" << es
+              << " (README " << p.EndDiastolicPhase << "/" << p.EndSystolicPhase << "), slices "
+              << initializer->GetApicalSlice() << "-" << initializer->GetBasalSlice() << ", wall "
+              << initializer->GetWallThickness() << " mm" << std::endl;
+    EXPECT_LT(centreError, 5.0);
+    EXPECT_LT(axisError, 15.0);
+    EXPECT_NEAR(initializer->GetBloodIntensity() / median(blood), 1.0, 0.2);
+    EXPECT_NEAR(initializer->GetMyocardiumIntensity() / median(myocardium), 1.0, 0.2);
+    // The README's frames, or a neighbour whose blood volume is within 3 %.
+    const auto near = [&](unsigned int found, unsigned int expected) {
+      const int d = std::abs(static_cast<int>(found) - static_cast<int>(expected));
+      return found == expected || ((d == 1 || d == 19) && std::abs(curve[found] / curve[expected] - 1.0) < 0.03);
+    };
+    EXPECT_TRUE(near(ed, p.EndDiastolicPhase)) << curve[ed] << " vs " << curve[p.EndDiastolicPhase];
+    EXPECT_TRUE(near(es, p.EndSystolicPhase)) << curve[es] << " vs " << curve[p.EndSystolicPhase];
+    // The base is towards the atria: the basal slice is among the experts' most basal ones.
+    EXPECT_GT(initializer->GetLongAxis() * initializer->GetBasePlaneNormal(), 0.9);
+  }
+}
+
+TEST(LeftVentricleInitializer, SequencesItCannotReadAreErrors)
+{
+  auto        initializer = InitializerType::New();
+  std::string text = dbm_test::ExceptionText([&] { initializer->Compute(); });
+  EXPECT_NE(text.find("no sequence"), std::string::npos) << text;
+  auto still = SequenceType::New();
+  still->SetRegions(SequenceType::SizeType{ { 32, 32, 4, 5 } });
+  still->Allocate(true);
+  initializer->SetSequence(still);
+  text = dbm_test::ExceptionText([&] { initializer->Compute(); });
+  EXPECT_NE(text.find("does not change over time"), std::string::npos) << text;
+  auto shortSequence = SequenceType::New();
+  shortSequence->SetRegions(SequenceType::SizeType{ { 32, 32, 4, 2 } });
+  shortSequence->Allocate(true);
+  initializer->SetSequence(shortSequence);
+  text = dbm_test::ExceptionText([&] { initializer->Compute(); });
+  EXPECT_NE(text.find("3 frames"), std::string::npos) << text;
+  auto model = itk::LeftVentricleModelSource::New();
+  text = dbm_test::ExceptionText([&] { initializer->ConfigureModelSource(model); });
+  EXPECT_NE(text.find("Compute() first"), std::string::npos) << text;
+}
