@@ -395,6 +395,13 @@ BiomechanicalModel::DeepCopy(const Self * other)
 }
 
 void
+BiomechanicalModel::SetBufferedRegionToLargestPossibleRegion()
+{
+  this->SetRequestedRegionToLargestPossibleRegion();
+  this->SetBufferedRegion(this->GetRequestedRegion());
+}
+
+void
 BiomechanicalModel::Graft(const DataObject * data)
 {
   Superclass::Graft(data);

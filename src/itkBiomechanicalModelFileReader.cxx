@@ -31,6 +31,7 @@ BiomechanicalModelFileReader::GenerateData()
   auto model = BiomechanicalModel::New();
   VTKUnstructuredGridConversion::GridToModel(grid, model, m_FileName);
   this->GetOutput()->Graft(model);
+  this->GetOutput()->SetBufferedRegionToLargestPossibleRegion();
 }
 
 void

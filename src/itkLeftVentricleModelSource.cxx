@@ -266,6 +266,7 @@ LeftVentricleModelSource::GenerateData()
     model->SetSurfaceTag(v, flags);
   }
   this->GetOutput()->Graft(model);
+  this->GetOutput()->SetBufferedRegionToLargestPossibleRegion();
 }
 
 void

@@ -87,6 +87,7 @@ MyocardialStrainFilter::GenerateData()
 
   ModelType * output = this->GetOutput();
   output->DeepCopy(deformed);
+  output->SetBufferedRegionToLargestPossibleRegion();
   const auto       real = ModelDataArray::ValueKind::Real;
   auto &           gradient = output->AddCellArray(DeformationGradientName, 9, real);
   auto &           strain = output->AddCellArray(GreenLagrangeStrainName, 9, real);

@@ -17,7 +17,9 @@
  *=========================================================================*/
 #include "dbmRegistrationHelpers.h"
 #include "dbmTestHelpers.h"
+#include "itkCommand.h"
 #include "itkLeftVentricleModelSource.h"
+#include "itkMyocardialStrainFilter.h"
 #include "itkTensorMassDeformableMeshFilter.h"
 #include "itkVentricularFunction.h"
 
@@ -424,6 +426,43 @@ TEST(TensorMassDeformableMeshFilter, BasePlaneHoldsTheBase)
   filter->SetInput(untagged);
   const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
   EXPECT_NE(text.find("no vertex of the model is tagged Base"), std::string::npos) << text;
+}
+
+TEST(TensorMassDeformableMeshFilter, AnUpToDateFitIsNotRunAgainDownstream)
+{
+  // source -> fit -> strain (the fit as both the deformed and the reference model): a second Update of the
+  // strain after only the strain changed must not run the fit or the source again (their outputs are buffered).
+  auto source = itk::LeftVentricleModelSource::New();
+  source->SetNumberOfLongitudinalLayers(6);
+  source->SetNumberOfCircumferentialSectors(8);
+  auto filter = FilterType::New();
+  filter->SetInput(source->GetOutput());
+  filter->SetMaximumNumberOfIterations(5);
+  auto strain = itk::MyocardialStrainFilter::New();
+  strain->SetInput(filter->GetOutput());
+  strain->SetReference(filter->GetOutput());
+  unsigned int sourceRuns = 0, fitRuns = 0;
+  auto         countSource = itk::CStyleCommand::New();
+  countSource->SetClientData(&sourceRuns);
+  countSource->SetCallback(
+    [](itk::Object *, const itk::EventObject &, void * n) { ++*static_cast<unsigned int *>(n); });
+  auto countFit = itk::CStyleCommand::New();
+  countFit->SetClientData(&fitRuns);
+  countFit->SetCallback([](itk::Object *, const itk::EventObject &, void * n) { ++*static_cast<unsigned int *>(n); });
+  source->AddObserver(itk::StartEvent(), countSource);
+  filter->AddObserver(itk::StartEvent(), countFit);
+  source->Update();
+  filter->SetExternalForces(std::vector<Vector3>(source->GetOutput()->GetNumberOfPoints(), Vector3::Zero()));
+  strain->Update();
+  EXPECT_EQ(sourceRuns, 1u);
+  EXPECT_EQ(fitRuns, 1u);
+  strain->Modified();
+  strain->Update();
+  EXPECT_EQ(sourceRuns, 1u);
+  EXPECT_EQ(fitRuns, 1u);
+  // Rest strain is zero: the strain filter read the fit's output, not an empty model.
+  EXPECT_NEAR(strain->GetGlobalMeans().Radial, 0.0, 1e-12);
+  EXPECT_EQ(strain->GetOutput()->GetNumberOfCells(), source->GetOutput()->GetNumberOfCells());
 }
 
 TEST(TensorMassDeformableMeshFilter, BacktrackingKeepsEveryTetrahedronPositive)

@@ -230,6 +230,12 @@ public:
   void
   Initialize() override;
 
+  /** Mark the whole model as generated: the single region is both requested and buffered. A mesh stage
+   * calls this at the end of GenerateData so that a later Update() downstream, asking for the same region,
+   * does not re-run it (ITK's pipeline compares requested and buffered regions, as for images). */
+  void
+  SetBufferedRegionToLargestPossibleRegion();
+
 protected:
   BiomechanicalModel() = default;
   ~BiomechanicalModel() override = default;

@@ -206,6 +206,7 @@ ImageToTetrahedronDataFilter<TImage>::GenerateData()
                       << n << " components");
   }
   output->Graft(input);
+  output->SetBufferedRegionToLargestPossibleRegion();
   const std::string name = this->GetEffectiveOutputArrayName();
   const auto        toIndex = [image](const ModelType::PointType & p) {
     return image->template TransformPhysicalPointToContinuousIndex<double>(p);
