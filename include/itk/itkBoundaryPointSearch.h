@@ -142,6 +142,11 @@ public:
   /** The smoothing used for the current image (mm). */
   double
   GetEffectiveProfileSmoothing() const;
+  /** Weight each match by how well the image resolves its profile: (smallest spacing / spacing along the normal)^2,
+   * so that profiles across thick slices (the apex and base of a short-axis stack) hardly pull (default on). */
+  itkSetMacro(AnisotropyWeighting, bool);
+  itkGetConstMacro(AnisotropyWeighting, bool);
+  itkBooleanMacro(AnisotropyWeighting);
   /** Distance from a candidate at which the model-side intensity is read, mm (default 1.5). */
   itkSetMacro(InsideOffset, double);
   itkGetConstMacro(InsideOffset, double);
@@ -189,6 +194,7 @@ private:
   double                                                              m_ExtentScale{ 1.0 };
   double                                                              m_ProfileStep{ 0.5 };
   double                                                              m_ProfileSmoothing{ -1.0 };
+  bool                                                                m_AnisotropyWeighting{ true };
   double                                                              m_AutomaticSmoothingFactor{ 0.5 };
   double                                                              m_InsideOffset{ 1.5 };
   std::vector<IdentifierType>                                         m_SurfaceVertices;

@@ -115,6 +115,33 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
       w /= total;
     }
   }
+  // How well the image resolves a profile along n: the sampling spacing along n is sqrt(sum_i (n . d_i)^2 h_i^2)
+  // for the image axes d_i and spacings h_i; a match's variance grows with its square, so its weight is
+  // (smallest spacing / spacing along n)^2: 1 in plane, about 0.02 across 10 mm slices of 1.4 mm pixels.
+  const auto & direction = m_Image->GetDirection();
+  const auto & spacing = m_Image->GetSpacing();
+  double       smallest = spacing[0];
+  for (unsigned int i = 1; i < ImageType::ImageDimension; ++i)
+  {
+    smallest = std::min(smallest, static_cast<double>(spacing[i]));
+  }
+  const auto resolution = [&](const VectorType & n) {
+    if (!m_AnisotropyWeighting)
+    {
+      return 1.0;
+    }
+    double along = 0.0;
+    for (unsigned int i = 0; i < ImageType::ImageDimension; ++i)
+    {
+      double c = 0.0;
+      for (unsigned int j = 0; j < 3; ++j)
+      {
+        c += n[j] * direction(j, i);
+      }
+      along += c * c * spacing[i] * spacing[i];
+    }
+    return along > 0.0 ? smallest * smallest / along : 1.0;
+  };
   std::vector<Match> matches(m_SurfaceVertices.size());
   const auto         search = [&](SizeValueType s) {
     const IdentifierType      v = m_SurfaceVertices[s];
@@ -138,13 +165,22 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
     const int           count = 2 * (n + margin) + 1;
     std::vector<double> raw(count), profile(count);
     std::vector<char>   rawValid(count, 0), valid(count, 0);
+    // The profile is a line: sampled in continuous-index space, one physical-to-index transform per vertex.
+    using IndexType = ContinuousIndex<double, ImageType::ImageDimension>;
+    const PointType first = positions[v] + normals[v] * (-(n + margin) * m_ProfileStep);
+    const PointType second = first + normals[v] * m_ProfileStep;
+    const IndexType start = m_Image->template TransformPhysicalPointToContinuousIndex<double>(first);
+    const IndexType next = m_Image->template TransformPhysicalPointToContinuousIndex<double>(second);
     for (int k = 0; k < count; ++k)
     {
-      const double distance = (k - (n + margin)) * m_ProfileStep;
-      PointType    x = positions[v] + normals[v] * distance;
-      if (m_Interpolator->IsInsideBuffer(x))
+      IndexType index;
+      for (unsigned int d = 0; d < ImageType::ImageDimension; ++d)
       {
-        raw[k] = m_Interpolator->Evaluate(x);
+        index[d] = start[d] + k * (next[d] - start[d]);
+      }
+      if (m_Interpolator->IsInsideBuffer(index))
+      {
+        raw[k] = m_Interpolator->EvaluateAtContinuousIndex(index);
         rawValid[k] = std::isfinite(raw[k]);
       }
     }
@@ -205,7 +241,7 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
       m.Found = true;
       m.Distance = (best - (n + margin) + shift) * m_ProfileStep;
       m.Point = positions[v] + normals[v] * m.Distance;
-      m.Weight = weight;
+      m.Weight = weight * resolution(normals[v]);
     }
   };
   MultiThreaderBase::Pointer threader = MultiThreaderBase::New();
@@ -266,6 +302,7 @@ BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
        << "], gradient >= " << p.GradientThreshold << " sign " << p.GradientSign << ", weight " << p.Weight
        << std::endl;
   }
+  os << indent << "AnisotropyWeighting: " << m_AnisotropyWeighting << std::endl;
   os << indent << "ProfileSmoothing: " << m_ProfileSmoothing << " (effective " << this->GetEffectiveProfileSmoothing()
      << " mm)" << std::endl;
   os << indent << "ExtentScale: " << m_ExtentScale << ", ProfileStep: " << m_ProfileStep

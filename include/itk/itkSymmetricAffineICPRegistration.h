@@ -119,6 +119,23 @@ public:
     this->Modified();
   }
 
+  /** Beyond the paper: a plane that holds the model's base. Each Base-tagged vertex is matched to its projection
+   * on the plane (weight BasePlaneWeight, like an image match), so that the global transform keeps the basal rim
+   * where the image shows the base instead of letting it drift where the base vertices see nothing. */
+  void
+  SetBasePlane(const Point<double, 3> & point, const Vector<double, 3> & normal);
+  void
+  RemoveBasePlane()
+  {
+    m_HasBasePlane = false;
+    this->Modified();
+  }
+  itkGetConstMacro(HasBasePlane, bool);
+  itkSetMacro(BasePlaneWeight, double);
+  itkGetConstMacro(BasePlaneWeight, double);
+  /** True when a stage of the last run stopped at MaximumIterationsPerStage rather than by convergence. */
+  itkGetConstMacro(ReachedIterationLimit, bool);
+
   void
   SetInitialTransform(const TransformType * transform);
   itkGetConstObjectMacro(InitialTransform, TransformType);
@@ -162,6 +179,11 @@ private:
   unsigned int                         m_TotalIterations{ 0 };
   SizeValueType                        m_NumberOfMatches{ 0 };
   double                               m_MeanMatchDistance{ 0.0 };
+  bool                                 m_HasBasePlane{ false };
+  Point<double, 3>                     m_BasePlanePoint;
+  Vector<double, 3>                    m_BasePlaneNormal;
+  double                               m_BasePlaneWeight{ 1.0 };
+  bool                                 m_ReachedIterationLimit{ false };
 };
 } // namespace itk
 

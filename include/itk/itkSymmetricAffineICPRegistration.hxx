@@ -35,6 +35,9 @@ SymmetricAffineICPRegistration<TImage>::SymmetricAffineICPRegistration()
   this->SetNumberOfRequiredOutputs(2);
   this->SetNthOutput(0, this->MakeOutput(0));
   this->SetNthOutput(1, this->MakeOutput(1));
+  m_BasePlanePoint.Fill(0.0);
+  m_BasePlaneNormal.Fill(0.0);
+  m_BasePlaneNormal[2] = 1.0;
 }
 
 template <typename TImage>
@@ -76,6 +79,23 @@ auto
 SymmetricAffineICPRegistration<TImage>::GetTransformOutput() const -> const DecoratedTransformType *
 {
   return dynamic_cast<const DecoratedTransformType *>(this->ProcessObject::GetOutput(1));
+}
+
+template <typename TImage>
+void
+SymmetricAffineICPRegistration<TImage>::SetBasePlane(const Point<double, 3> & point, const Vector<double, 3> & normal)
+{
+  const double norm = normal.GetNorm();
+  if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(point[0]) || !std::isfinite(point[1]) ||
+      !std::isfinite(point[2]))
+  {
+    itkExceptionMacro("base plane: point " << point << " and normal " << normal
+                                           << " must be finite, the normal non-zero");
+  }
+  m_BasePlanePoint = point;
+  m_BasePlaneNormal = normal / norm;
+  m_HasBasePlane = true;
+  this->Modified();
 }
 
 template <typename TImage>
@@ -211,6 +231,7 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
   };
   std::vector<ModelType::PointType> positions = apply(current);
   m_TotalIterations = 0;
+  m_ReachedIterationLimit = false;
   for (unsigned int stage = 0; stage <= static_cast<unsigned int>(m_FinalStage); ++stage)
   {
     m_CurrentStage = static_cast<StageType>(stage);
@@ -230,6 +251,20 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
           d.emplace_back(matches[s].Point[0], matches[s].Point[1], matches[s].Point[2]);
           w.push_back(matches[s].Weight);
           distance += std::abs(matches[s].Distance);
+        }
+      }
+      if (m_HasBasePlane)
+      {
+        for (IdentifierType v = 0; v < original.size(); ++v)
+        {
+          if (input->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base))
+          {
+            const auto & p = positions[v];
+            const auto   q = p - m_BasePlaneNormal * ((p - m_BasePlanePoint) * m_BasePlaneNormal);
+            m.emplace_back(original[v][0], original[v][1], original[v][2]);
+            d.emplace_back(q[0], q[1], q[2]);
+            w.push_back(m_BasePlaneWeight);
+          }
         }
       }
       m_NumberOfMatches = m.size();
@@ -287,10 +322,15 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
       {
         break;
       }
+      if (m_CurrentIteration + 1 == m_MaximumIterationsPerStage)
+      {
+        m_ReachedIterationLimit = true;
+      }
     }
   }
   ModelType * output = this->GetOutput();
   output->DeepCopy(input);
+  output->SetBufferedRegionToLargestPossibleRegion();
   for (SizeValueType v = 0; v < positions.size(); ++v)
   {
     output->SetPoint(v, positions[v]);
@@ -309,6 +349,8 @@ SymmetricAffineICPRegistration<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "FinalStage: " << static_cast<int>(m_FinalStage) << std::endl;
   os << indent << "MaximumIterationsPerStage: " << m_MaximumIterationsPerStage << std::endl;
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
+  os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
+     << m_BasePlaneNormal << ", weight " << m_BasePlaneWeight << ")" << std::endl;
   os << indent << "StageExtentScale: " << m_StageExtentScale[0] << ", " << m_StageExtentScale[1] << ", "
      << m_StageExtentScale[2] << std::endl;
   m_BoundarySearch->Print(os, indent.GetNextIndent());

@@ -124,7 +124,8 @@ public:
   itkGetConstMacro(BidirectionalTracking, bool);
   itkBooleanMacro(BidirectionalTracking);
 
-  /** A plane that holds the model's base, per frame (see TensorMassDeformableMeshFilter::SetBasePlane): e.g.
+  /** A plane that holds the model's base, per frame (on both stages: TensorMassDeformableMeshFilter::SetBasePlane
+   * and SymmetricAffineICPRegistration::SetBasePlane): e.g.
    * LeftVentricleInitializer's estimate of the basal extent of the cavity in each frame. Empty (default): none;
    * else one per frame. */
   struct Plane
@@ -205,6 +206,9 @@ private:
   /** The local fit of a frame from a model and a rest shape; its result, copied. */
   ModelPointer
   Fit(const ModelType * model, const FrameType * frame, const PositionsType & rest, unsigned int t);
+  /** The frame's base plane (if any) on both stages. */
+  void
+  HoldBase(unsigned int t);
   /** One tracking step: the global stage if on, then the local fit. */
   ModelPointer
   Track(const ModelType * previous, const PositionsType & startRest, const FrameType * frame, unsigned int t);

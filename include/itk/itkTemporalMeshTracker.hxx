@@ -162,6 +162,17 @@ TemporalMeshTracker<TImage4D>::GenerateInputRequestedRegion()
 }
 
 template <typename TImage4D>
+void
+TemporalMeshTracker<TImage4D>::HoldBase(unsigned int t)
+{
+  if (!m_BasePlanes.empty())
+  {
+    m_Registration->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
+    m_DeformableFilter->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
+  }
+}
+
+template <typename TImage4D>
 auto
 TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * frame, const PositionsType & rest,
                                    unsigned int t) -> ModelPointer
@@ -169,10 +180,7 @@ TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * fr
   m_DeformableFilter->SetInput(model);
   m_DeformableFilter->SetImage(frame);
   m_DeformableFilter->SetRestPositions(rest);
-  if (!m_BasePlanes.empty())
-  {
-    m_DeformableFilter->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
-  }
+  this->HoldBase(t);
   try
   {
     m_DeformableFilter->Update();
@@ -186,7 +194,7 @@ TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * fr
     itkExceptionMacro("frame " << t << ", local fit: " << e.GetDescription());
   }
   m_IterationsPerFrame[t] += m_DeformableFilter->GetNumberOfIterations();
-  if (m_DeformableFilter->GetNumberOfIterations() >= m_DeformableFilter->GetMaximumNumberOfIterations())
+  if (m_DeformableFilter->GetReachedIterationLimit())
   {
     m_FramesAtIterationCap.push_back(t);
   }
@@ -205,6 +213,7 @@ TemporalMeshTracker<TImage4D>::Track(const ModelType * previous, const Positions
   PositionsType     rest = m_RestShapeMode == RestShapeModeType::StartFrame ? startRest : PositionsType();
   if (m_GlobalRegistration)
   {
+    this->HoldBase(t);
     m_Registration->SetInput(previous);
     m_Registration->SetImage(frame);
     m_Registration->SetInitialTransform(nullptr);
@@ -272,6 +281,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
     auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), s);
     if (m_InitialTransform)
     {
+      this->HoldBase(s);
       m_Registration->SetInput(input);
       m_Registration->SetImage(frame);
       m_Registration->SetInitialTransform(m_InitialTransform);
@@ -282,6 +292,10 @@ TemporalMeshTracker<TImage4D>::GenerateData()
       catch (const ExceptionObject & e)
       {
         itkExceptionMacro("frame " << s << ", registration of the start frame: " << e.GetDescription());
+      }
+      if (m_Registration->GetReachedIterationLimit())
+      {
+        m_FramesAtIterationCap.push_back(s);
       }
       auto registered = ModelType::New();
       registered->DeepCopy(m_Registration->GetOutput());
@@ -380,7 +394,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
         displacement(v, d) = positions[v][d] - startPositions[v][d];
       }
     }
-    output->SetBufferedRegion(output->GetRequestedRegion());
+    output->SetBufferedRegionToLargestPossibleRegion();
   }
 }
 

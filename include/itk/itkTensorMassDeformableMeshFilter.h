@@ -60,10 +60,11 @@ namespace itk
  * is the robust criterion), or after MaximumNumberOfIterations; IterationEvent after every step, and the loop
  * honours AbortGenerateData. The stable step is 2 / sqrt(lambda_max) of the preconditioned (or mass-scaled)
  * stiffness plus the bound of the external springs; TimeStep 0 (default) takes half of it. It never returns an
- * inverted or non-finite model: a step that would invert a tetrahedron is halved (velocities too), up to 8
- * times, which absorbs the occasional jump of a match; a step that still inverts one, or 50 consecutive
- * backtracked steps (the forces keep crushing the mesh), throws, naming the step, the tetrahedron and its
- * volume.
+ * inverted or non-finite model: the vertices of a tetrahedron that a step would shrink below a tenth of its rest
+ * volume have their step (and velocity) halved, up to 8 times, then are held for that step, while the others
+ * move on; this absorbs a wrong match that would crush an element. When more than 5 % of the vertices are held
+ * for 50 consecutive steps (the forces crush the mesh), or a value is not finite, it throws, naming the step,
+ * the tetrahedron and its volume.
  *
  * SolverMode Static solves K (x - x0) = F once for the (fixed or initial image) forces with a conjugate
  * gradient, which needs fixed vertices to remove the rigid motions.
@@ -271,9 +272,11 @@ private:
   SolveStatic(Problem & problem);
   void
   Integrate(Problem & problem);
-  /** The smallest tetrahedron volume at positions x, and which. */
   static double
-  SmallestVolume(const Problem & problem, const std::vector<Vector3> & x, SizeValueType & which);
+  TetrahedronVolume(const ModelType::TetrahedronConnectivity & t, const std::vector<Vector3> & x)
+  {
+    return (x[t[1]] - x[t[0]]).dot((x[t[2]] - x[t[0]]).cross(x[t[3]] - x[t[0]])) / 6.0;
+  }
   void
   WriteOutput(const ModelType * input, const Problem & problem);
 

@@ -335,25 +335,6 @@ TensorMassDeformableMeshFilter<TImage>::EstimateStableTimeStep(const Problem &  
 }
 
 template <typename TImage>
-double
-TensorMassDeformableMeshFilter<TImage>::SmallestVolume(const Problem & problem, const std::vector<Vector3> & x,
-                                                       SizeValueType & which)
-{
-  double smallest = std::numeric_limits<double>::max();
-  for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
-  {
-    const auto & t = problem.Tetrahedra[c];
-    const double volume = (x[t[1]] - x[t[0]]).dot((x[t[2]] - x[t[0]]).cross(x[t[3]] - x[t[0]])) / 6.0;
-    if (!(volume >= smallest))
-    {
-      smallest = volume;
-      which = c;
-    }
-  }
-  return smallest;
-}
-
-template <typename TImage>
 void
 TensorMassDeformableMeshFilter<TImage>::SolveStatic(Problem & problem)
 {
@@ -384,6 +365,8 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
 {
   constexpr unsigned int halvings = 8;
   constexpr unsigned int consecutiveLimit = 50;
+  constexpr double       collapse = 0.1;         // of the rest volume
+  constexpr double       crushedFraction = 0.05; // of the vertices
   const SizeValueType    n = problem.X.size();
   std::vector<Matrix3>   inverseMass;
   double                 dt = 0.0;
@@ -401,7 +384,16 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
   setUp();
 
   std::vector<Vector3> velocity(n, Vector3::Zero()), next(n), trial(n), internal, u(n), forces;
+  std::vector<double>  scale(n, 1.0), current(problem.Tetrahedra.size()), restVolume(problem.Tetrahedra.size());
+  std::vector<char>    marked(n, 0);
   unsigned int         consecutive = 0;
+  const auto           measureRest = [&]() {
+    for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
+    {
+      restVolume[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.Rest);
+    }
+  };
+  measureRest();
   for (unsigned int step = 0; step < m_MaximumNumberOfIterations; ++step)
   {
     if (this->GetAbortGenerateData())
@@ -431,48 +423,86 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
         itkExceptionMacro("diverged at step " << step << ": vertex " << v << " has a non-finite velocity");
       }
     }
-    // Backtracking: halve the step while it would invert a tetrahedron.
-    double        alpha = 1.0;
-    SizeValueType worst = 0;
-    double        smallest = 0.0;
-    for (unsigned int attempt = 0; attempt <= halvings; ++attempt, alpha *= 0.5)
+    // Backtracking, per vertex: the vertices of a tetrahedron that this step would shrink below a tenth of its
+    // rest volume have their step halved, up to 8 times, then are held where they are; the others move on.
+    for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
     {
-      for (SizeValueType v = 0; v < n; ++v)
+      current[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.X);
+    }
+    std::fill(scale.begin(), scale.end(), 1.0);
+    for (SizeValueType v = 0; v < n; ++v)
+    {
+      trial[v] = problem.X[v] + dt * next[v];
+    }
+    SizeValueType worst = 0;
+    double        worstVolume = 0.0;
+    bool          held = false;
+    for (unsigned int attempt = 0; attempt <= halvings + 1; ++attempt)
+    {
+      std::fill(marked.begin(), marked.end(), 0);
+      bool any = false;
+      for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
       {
-        trial[v] = problem.X[v] + alpha * dt * next[v];
+        const double volume = TetrahedronVolume(problem.Tetrahedra[c], trial);
+        if (volume < collapse * restVolume[c] && volume < current[c])
+        {
+          any = true;
+          worst = c;
+          worstVolume = volume;
+          for (const auto v : problem.Tetrahedra[c])
+          {
+            marked[v] = 1;
+          }
+        }
       }
-      smallest = SmallestVolume(problem, trial, worst);
-      if (smallest > 0.0)
+      if (!any)
       {
         break;
       }
-    }
-    if (!(smallest > 0.0))
-    {
-      itkExceptionMacro("diverged at step " << step << ": tetrahedron " << worst << " inverted (volume " << smallest
-                                            << ") even with the step halved " << halvings
-                                            << " times; lower ExternalWeight or TimeStep");
-    }
-    if (alpha < 1.0)
-    {
-      ++m_NumberOfBacktrackedSteps;
-      if (++consecutive >= consecutiveLimit)
+      held = true;
+      for (SizeValueType v = 0; v < n; ++v)
       {
-        itkExceptionMacro("diverged at step " << step << ": " << consecutive
-                                              << " consecutive steps would have inverted tetrahedra (tetrahedron "
-                                              << worst << " inverted, smallest volume now " << smallest
-                                              << "); the forces exceed what the material can take: lower "
-                                                 "ExternalWeight or the forces");
+        if (marked[v])
+        {
+          scale[v] = attempt < halvings ? 0.5 * scale[v] : 0.0; // after the halvings: held
+          trial[v] = problem.X[v] + scale[v] * dt * next[v];
+        }
       }
     }
-    else
+    SizeValueType heldVertices = 0;
+    for (SizeValueType v = 0; v < n; ++v)
     {
-      consecutive = 0;
+      heldVertices += scale[v] < 1.0;
+    }
+    for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
+    {
+      const double volume = TetrahedronVolume(problem.Tetrahedra[c], trial);
+      if (!(volume > 0.0))
+      {
+        itkExceptionMacro("diverged at step " << step << ": tetrahedron " << c << " inverted (volume " << volume
+                                              << ") with its vertices held; lower ExternalWeight or TimeStep");
+      }
+    }
+    if (held)
+    {
+      ++m_NumberOfBacktrackedSteps;
+    }
+    // True divergence: the forces crush a large part of the mesh, step after step.
+    consecutive = heldVertices > crushedFraction * n ? consecutive + 1 : 0;
+    if (consecutive >= consecutiveLimit)
+    {
+      itkExceptionMacro("diverged at step " << step << ": for " << consecutive << " steps more than "
+                                            << 100 * crushedFraction << " % of the vertices (now " << heldVertices
+                                            << ") were held back so that their tetrahedra would not be inverted "
+                                               "(e.g. tetrahedron "
+                                            << worst << ", volume " << worstVolume
+                                            << "); the forces exceed what the material can take: lower "
+                                               "ExternalWeight or the forces");
     }
     double motion = 0.0, total = 0.0;
     for (SizeValueType v = 0; v < n; ++v)
     {
-      velocity[v] = alpha * next[v];
+      velocity[v] = scale[v] * next[v];
       const double delta = (trial[v] - problem.X[v]).norm();
       motion = std::max(motion, delta);
       total += delta;
@@ -484,7 +514,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     m_LastMeanMotion = total / n;
     this->UpdateProgress(static_cast<float>(step + 1) / m_MaximumNumberOfIterations);
     this->InvokeEvent(IterationEvent());
-    if (step > 2 && alpha == 1.0 && m_LastMeanMotion < m_ConvergenceTolerance &&
+    if (step > 2 && !held && m_LastMeanMotion < m_ConvergenceTolerance &&
         (m_MaximumMotionTolerance <= 0.0 || motion < m_MaximumMotionTolerance))
     {
       if (m_RestShapeUpdatesDone == m_NumberOfRestShapeUpdates)
@@ -497,6 +527,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       problem.Rest = problem.X;
       this->AssembleAtRest(problem);
       setUp();
+      measureRest();
       std::fill(velocity.begin(), velocity.end(), Vector3::Zero());
     }
   }
@@ -518,7 +549,7 @@ TensorMassDeformableMeshFilter<TImage>::WriteOutput(const ModelType * input, con
       displacement(v, d) = problem.X[v][d] - problem.OriginalRest[v][d];
     }
   }
-  output->SetBufferedRegion(output->GetRequestedRegion());
+  output->SetBufferedRegionToLargestPossibleRegion();
 }
 
 template <typename TImage>
