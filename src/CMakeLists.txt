@@ -6,6 +6,7 @@ set(DeformableBiomechanicalModels_SRCS
   itkLeftVentricleModelSource.cxx
   itkCardiacPhantom.cxx
   itkVentricularFunction.cxx
+  itkModelSliceOverlay.cxx
   itkMyocardialStrainFilter.cxx
   itkCineStudyIndex.cxx
   itkVTKUnstructuredGridConversion.cxx

@@ -143,16 +143,13 @@ VentricularFunction::MyocardialMass(const BiomechanicalModel * model)
   return MyocardiumVolume(model) / 1000.0 * MyocardialDensity;
 }
 
-double
-VentricularFunction::SectionArea(const std::vector<TriangleType> & closedSurface, const PointType & point,
-                                 const VectorType & normal)
+auto
+VentricularFunction::SectionSegments(const std::vector<TriangleType> & triangles, const PointType & point,
+                                     const VectorType & normal) -> std::vector<SegmentType>
 {
   CheckNormal(normal);
-  // Each triangle crossing the plane gives a segment of the section's boundary, oriented so that the section
-  // lies on its left seen from +normal: along normal x (outward triangle normal). The area is then the sum of
-  // the signed triangles (point, p, q).
-  double area = 0.0;
-  for (const auto & t : closedSurface)
+  std::vector<SegmentType> segments;
+  for (const auto & t : triangles)
   {
     double s[3];
     for (unsigned int k = 0; k < 3; ++k)
@@ -160,7 +157,7 @@ VentricularFunction::SectionArea(const std::vector<TriangleType> & closedSurface
       s[k] = Dot(t[k] - point, normal);
     }
     // Half-open classification (s >= 0 is above) keeps the segments of neighbouring triangles consistent.
-    PointType    ends[2];
+    SegmentType  ends;
     unsigned int count = 0;
     for (unsigned int k = 0; k < 3 && count < 2; ++k)
     {
@@ -181,9 +178,41 @@ VentricularFunction::SectionArea(const std::vector<TriangleType> & closedSurface
     {
       std::swap(ends[0], ends[1]);
     }
-    area += 0.5 * Dot(TetrahedronGeometry::Cross(ends[0] - point, ends[1] - point), normal);
+    segments.push_back(ends);
+  }
+  return segments;
+}
+
+double
+VentricularFunction::SectionArea(const std::vector<TriangleType> & closedSurface, const PointType & point,
+                                 const VectorType & normal)
+{
+  // The section lies on the left of its oriented boundary segments: the area is the sum of the signed
+  // triangles (point, p, q).
+  double area = 0.0;
+  for (const auto & e : SectionSegments(closedSurface, point, normal))
+  {
+    area += 0.5 * Dot(TetrahedronGeometry::Cross(e[0] - point, e[1] - point), normal);
   }
   return area;
+}
+
+auto
+VentricularFunction::SurfaceTriangles(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology,
+                                      SurfaceTagFlag flag) -> std::vector<TriangleType>
+{
+  const auto                p = TetrahedralMeshTopology::GetPositions(model);
+  const int                 bit = static_cast<int>(flag);
+  std::vector<TriangleType> triangles;
+  for (const auto & tri : topology.GetBoundaryTriangles())
+  {
+    if ((model->GetSurfaceTag(tri[0]) & bit) && (model->GetSurfaceTag(tri[1]) & bit) &&
+        (model->GetSurfaceTag(tri[2]) & bit))
+    {
+      triangles.push_back({ { p[tri[0]], p[tri[1]], p[tri[2]] } });
+    }
+  }
+  return triangles;
 }
 
 double

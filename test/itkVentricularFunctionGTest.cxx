@@ -21,9 +21,11 @@
 #include "dbmTestHelpers.h"
 #include "itkCardiacPhantom.h"
 #include "itkLeftVentricleModelSource.h"
+#include "itkModelSliceOverlay.h"
 #include "itkMyocardialStrainFilter.h"
 #include "itkVentricularFunction.h"
 
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -151,6 +153,84 @@ TEST(VentricularFunction, SectionAreaIsThatOfTheInscribedPolygonOfTheSpheroid)
   EXPECT_NEAR(VF::CavitySectionArea(moved, topology, Point(o[0], o[1], o[2]), Unit(n[0], n[1], n[2])) / a, 1.0, 1e-12);
   EXPECT_NEAR(
     VF::CavitySectionArea(moved, topology, Point(o[0], o[1], o[2]), Unit(-n[0], -n[1], -n[2])) / a, 1.0, 1e-12);
+}
+
+TEST(ModelSliceOverlay, DrawsTheModelsSectionsOnTheSlice)
+{
+  // Slices z = -10 + 2k of a 1 mm grid (80 x 80 x 20, origin (-39.5, -39.5, -10)) under the generic model:
+  // at slice 10 (z = 10) the endocardium is a ring of radius about rs and the epicardium one of about
+  // rs + wall. Every red pixel must lie within a magnified pixel of the exact endocardial section (brute force
+  // over its segments), and the red pixels must cover the ring (at least its perimeter in pixels).
+  const auto model = GenericModel();
+  using FrameType = itk::ModelSliceOverlay::FrameType;
+  auto                   frame = FrameType::New();
+  FrameType::SpacingType spacing;
+  spacing[0] = spacing[1] = 1.0;
+  spacing[2] = 2.0;
+  FrameType::PointType origin;
+  origin[0] = origin[1] = -39.5;
+  origin[2] = -10.0;
+  frame->SetRegions(itk::Size<3>{ { 80, 80, 20 } });
+  frame->SetSpacing(spacing);
+  frame->SetOrigin(origin);
+  frame->Allocate();
+  frame->FillBuffer(10.0f);
+  const unsigned int zoom = 3;
+  const auto         overlay = itk::ModelSliceOverlay::Render(frame, 10, model, zoom);
+  ASSERT_EQ(overlay->GetLargestPossibleRegion().GetSize(0), 240u);
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         endo = VF::SectionSegments(
+    VF::SurfaceTriangles(model, topology, itk::SurfaceTagFlag::EndocardiumLV), Point(0, 0, 10), Unit(0, 0, 1));
+  ASSERT_GT(endo.size(), 10u);
+  double perimeter = 0.0;
+  for (const auto & e : endo)
+    perimeter += e[0].EuclideanDistanceTo(e[1]);
+  unsigned int red = 0, green = 0;
+  double       worst = 0.0;
+  for (itk::ImageRegionConstIteratorWithIndex<itk::ModelSliceOverlay::OverlayImageType> it(
+         overlay, overlay->GetLargestPossibleRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    const auto p = it.Get();
+    if (p[0] == 255 && p[1] == 40)
+    {
+      ++red;
+      // The magnified pixel's centre in physical (x, y).
+      const double x = -39.5 + (it.GetIndex()[0] + 0.5) / zoom - 0.5, y = -39.5 + (it.GetIndex()[1] + 0.5) / zoom - 0.5;
+      double       best = 1e9;
+      for (const auto & e : endo)
+      {
+        const double dx = e[1][0] - e[0][0], dy = e[1][1] - e[0][1];
+        const double w = std::min(1.0, std::max(0.0, ((x - e[0][0]) * dx + (y - e[0][1]) * dy) / (dx * dx + dy * dy)));
+        best = std::min(best, std::hypot(x - e[0][0] - w * dx, y - e[0][1] - w * dy));
+      }
+      worst = std::max(worst, best);
+    }
+    else if (p[1] == 255 && p[0] == 40)
+      ++green;
+    else
+      EXPECT_EQ(p[0], p[1]); // grey elsewhere
+  }
+  EXPECT_LE(worst, 1.0 / zoom);
+  EXPECT_GE(red, perimeter * zoom);
+  EXPECT_GT(green, red); // the epicardial ring is longer
+  // Beyond the base (z = 100, 102) there is no section: nothing is drawn.
+  auto high = FrameType::New();
+  origin[2] = 100.0;
+  high->SetRegions(itk::Size<3>{ { 80, 80, 2 } });
+  high->SetSpacing(spacing);
+  high->SetOrigin(origin);
+  high->Allocate();
+  high->FillBuffer(10.0f);
+  const auto empty = itk::ModelSliceOverlay::Render(high, 1, model, 1);
+  for (itk::ImageRegionConstIteratorWithIndex<itk::ModelSliceOverlay::OverlayImageType> it(
+         empty, empty->GetLargestPossibleRegion());
+       !it.IsAtEnd();
+       ++it)
+    ASSERT_EQ(it.Get()[0], it.Get()[1]);
+  EXPECT_NE(dbm_test::ExceptionText([&] { itk::ModelSliceOverlay::Render(frame, 20, model); }).find("slice 20"),
+            std::string::npos);
 }
 
 TEST(VentricularFunction, LongAxisIsTheAxisOfTheSpheroidFromApexToBase)

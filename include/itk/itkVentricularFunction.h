@@ -88,6 +88,16 @@ public:
   static double
   SectionArea(const std::vector<TriangleType> & closedSurface, const PointType & point, const VectorType & normal);
 
+  using SegmentType = std::array<PointType, 2>;
+  /** The boundary triangles of the model whose three vertices carry the given SurfaceTag flag, oriented out of
+   * the myocardium (e.g. the endocardium or the epicardium, for drawing or distances). */
+  static std::vector<TriangleType>
+  SurfaceTriangles(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology, SurfaceTagFlag flag);
+  /** The intersection of triangles with the plane through point with unit normal: one segment per triangle
+   * that crosses it, oriented so that the triangles' outer side is on the right seen from +normal. */
+  static std::vector<SegmentType>
+  SectionSegments(const std::vector<TriangleType> & triangles, const PointType & point, const VectorType & normal);
+
   /** Volume of the cavity on the side (x - point) . normal <= 0 of a plane. */
   static double
   CavityVolumeBelowPlane(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology,
