@@ -939,17 +939,27 @@ LeftVentricleInitializer<TSequence>::Compute()
     return n;
   }();
   double evidence = 0.0; // > 0: the base is at the high slice indices
-  if (lvLast + 1 < static_cast<int>(S) && inRun[lvLast + 1])
+  // Only blood that fills out of phase counts: a run that goes on into an apical slice whose small section
+  // merely does not follow the mid-ventricle (weak contraction there, a low EF) says nothing.
+  const auto outOfPhase = [&](int k) {
+    return k >= 0 && k < static_cast<int>(S) && inRun[k] && Correlation(area[k], reference) < -0.3;
+  };
+  if (outOfPhase(lvLast + 1))
   {
     evidence += 2.0;
   }
-  if (lvFirst - 1 >= 0 && inRun[lvFirst - 1])
+  if (outOfPhase(lvFirst - 1))
   {
     evidence -= 2.0;
   }
   const double areaLow = area[lvFirst][ed] + (lvFirst + 1 <= lvLast ? area[lvFirst + 1][ed] : 0.0);
   const double areaHigh = area[lvLast][ed] + (lvLast - 1 >= lvFirst ? area[lvLast - 1][ed] : 0.0);
-  evidence += areaHigh > 1.15 * areaLow ? 1.0 : (areaLow > 1.15 * areaHigh ? -1.0 : 0.0);
+  // Sections twice as large at one end are decisive (the cavity narrows to the apex; a basal section is not
+  // halved by the valve plane), else a hint.
+  const auto areaCue = [](double larger, double smaller) {
+    return larger > 2.0 * smaller ? 3.0 : larger > 1.15 * smaller ? 1.0 : 0.0;
+  };
+  evidence += areaCue(areaHigh, areaLow) - areaCue(areaLow, areaHigh);
   evidence += 0.5 * ((-sliceNormal[0] + sliceNormal[1] + sliceNormal[2]) > 0 ? 1.0 : -1.0);
   const int toBase = evidence > 0 ? 1 : -1;
   // At the apex the sections are small and their curves noisy: only blood filling out of phase ends the
