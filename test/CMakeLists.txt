@@ -20,6 +20,7 @@ set(DBM_GTESTS
   itkTemporalMeshTrackerGTest.cxx
   itkCineImageSeriesReaderGTest.cxx
   itkLeftVentricleInitializerGTest.cxx
+  itkCardiacMotionAnalyzerGTest.cxx
   )
 
 # Developers' own experiments: extra test sources built into the same driver (not part of the suite).

@@ -1,0 +1,210 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#ifndef itkCardiacMotionAnalyzer_h
+#define itkCardiacMotionAnalyzer_h
+
+#include "itkLeftVentricleInitializer.h"
+#include "itkLeftVentricleModelSource.h"
+#include "itkMyocardialStrainFilter.h"
+#include "itkTemporalMeshTracker.h"
+#include "itkVentricularFunction.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace itk
+{
+/** \class CardiacMotionAnalyzer
+ * \brief The whole method of Sermesant et al. 2003 on a cine study: the LV found and the generic model set up
+ * from the image (LeftVentricleInitializer), the start (end-diastolic) frame fitted (affine ICP, section 3.2,
+ * then the tensor-mass deformable model, section 3.3), the cycle tracked (TemporalMeshTracker, section 5), and
+ * cardiac function quantified (section 6): cavity volumes, EDV, ESV, SV, EF, myocardial mass, and strain relative
+ * to end-diastole per tetrahedron, per AHA segment and globally (GLS, GCS, GRS).
+ *
+ * Initialize() runs the initialiser, builds the generic model with the measured cavity and wall, and configures
+ * the tracker: the model's initial transform, the boundary criteria from the measured intensity levels, and
+ * per-frame base planes, so that the basal rim stays at the most basal slice that holds LV cavity on both the
+ * ICP and the local fit. Between Initialize() and Track() every stage can be adjusted (GetModifiableTracker,
+ * GetModifiableModelSource). Quantify() measures every frame. Compute() runs the three.
+ *
+ * Volumes: the cavity is the endocardium closed at its basal rim (section 6); it is also reported clipped to the
+ * imaged slab (from half a slice below the first slice to half a slice above the last), and DiscSummationVolume
+ * measures it as expert contours are measured, the fitted cavity's section on given slices times the slice
+ * spacing.
+ *
+ * Warnings (GetWarnings) say when a stage stopped at its iteration cap, or a frame's blend was not used.
+ *
+ * \ingroup DeformableBiomechanicalModels
+ */
+template <typename TSequence>
+class ITK_TEMPLATE_EXPORT CardiacMotionAnalyzer : public Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(CardiacMotionAnalyzer);
+
+  using Self = CardiacMotionAnalyzer;
+  using Superclass = Object;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(CardiacMotionAnalyzer, Object);
+
+  using SequenceType = TSequence;
+  using InitializerType = LeftVentricleInitializer<TSequence>;
+  using TrackerType = TemporalMeshTracker<TSequence>;
+  using ModalityType = typename InitializerType::ModalityType;
+  using ModelType = BiomechanicalModel;
+  using StrainMeans = MyocardialStrainFilter::StrainMeans;
+
+  void
+  SetSequence(const SequenceType * sequence)
+  {
+    m_Sequence = sequence;
+    this->Modified();
+  }
+  itkSetEnumMacro(Modality, ModalityType);
+  itkGetEnumMacro(Modality, ModalityType);
+  /** Search distance of the local fit along the normals, mm (default 10; the ICP searches twice as far). */
+  itkSetMacro(SearchExtent, double);
+  itkGetConstMacro(SearchExtent, double);
+
+  /** Optional: a model already fitted to the start frame (e.g. by hand or by DeformModel). Initialize() then
+   * tracks from it as it is: no generic model, no start-frame fit. */
+  void
+  SetStartModel(const ModelType * model)
+  {
+    m_StartModel = model;
+    this->Modified();
+  }
+  /** The start frame of the tracking, -1 (default): the end-diastolic frame found by the initialiser. */
+  itkSetMacro(StartFrame, int);
+  itkGetConstMacro(StartFrame, int);
+
+  itkGetModifiableObjectMacro(Initializer, InitializerType);
+  itkGetModifiableObjectMacro(ModelSource, LeftVentricleModelSource);
+  itkGetModifiableObjectMacro(Tracker, TrackerType);
+
+  void
+  Initialize();
+  void
+  Track();
+  void
+  Quantify();
+  void
+  Compute()
+  {
+    this->Initialize();
+    this->Track();
+    this->Quantify();
+  }
+
+  /** After Quantify(): the model of frame t with the strain and stress arrays (relative to end-diastole). */
+  const ModelType *
+  GetModel(unsigned int frame) const;
+  unsigned int
+  GetNumberOfFrames() const
+  {
+    return static_cast<unsigned int>(m_Models.size());
+  }
+  /** Per frame (mm^3): the cavity closed at the basal rim, the same clipped to the imaged slab, the myocardium. */
+  const std::vector<double> &
+  GetCavityVolumes() const
+  {
+    return m_CavityVolumes;
+  }
+  const std::vector<double> &
+  GetImagedCavityVolumes() const
+  {
+    return m_ImagedCavityVolumes;
+  }
+  const std::vector<double> &
+  GetMyocardiumVolumes() const
+  {
+    return m_MyocardiumVolumes;
+  }
+  /** Frame times (ms from the sequence's time origin). */
+  std::vector<double>
+  GetFrameTimes() const;
+
+  struct Summary
+  {
+    VentricularFunction::VolumeCurveSummary Closed;                       // from the cavity closed at the rim
+    VentricularFunction::VolumeCurveSummary Imaged;                       // from the cavity within the imaged slab
+    double                                  Mass{ 0 };                    // g, at end-diastole
+    double                                  GLS{ 0 }, GCS{ 0 }, GRS{ 0 }; // percent, at end-systole
+  };
+  const Summary &
+  GetSummary() const
+  {
+    return m_Summary;
+  }
+  /** Segment (RegionLabel) means of the strain components at frame t. */
+  const std::map<int, StrainMeans> &
+  GetSegmentStrains(unsigned int frame) const;
+  const StrainMeans &
+  GetGlobalStrain(unsigned int frame) const;
+  /** The fitted cavity measured as disc summation: the sum over the given slices of the cavity's section by the
+   * slice's plane, times the slice spacing (mm^3). */
+  double
+  DiscSummationVolume(unsigned int frame, const std::vector<unsigned int> & slices) const;
+  /** The cavity's section by the plane of slice k of the sequence (mm^2). */
+  double
+  SliceSectionArea(unsigned int frame, unsigned int slice) const;
+  const std::vector<std::string> &
+  GetWarnings() const
+  {
+    return m_Warnings;
+  }
+
+protected:
+  CardiacMotionAnalyzer();
+  ~CardiacMotionAnalyzer() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  void
+  SlicePlane(unsigned int slice, Point<double, 3> & point, Vector<double, 3> & normal) const;
+
+  typename SequenceType::ConstPointer     m_Sequence;
+  ModalityType                            m_Modality{ ModalityType::BrightBloodMR };
+  double                                  m_SearchExtent{ 10.0 };
+  ModelType::ConstPointer                 m_StartModel;
+  int                                     m_StartFrame{ -1 };
+  typename InitializerType::Pointer       m_Initializer;
+  LeftVentricleModelSource::Pointer       m_ModelSource;
+  typename TrackerType::Pointer           m_Tracker;
+  std::vector<ModelType::Pointer>         m_Models;
+  std::vector<double>                     m_CavityVolumes;
+  std::vector<double>                     m_ImagedCavityVolumes;
+  std::vector<double>                     m_MyocardiumVolumes;
+  std::vector<std::map<int, StrainMeans>> m_SegmentStrains;
+  std::vector<StrainMeans>                m_GlobalStrains;
+  Summary                                 m_Summary;
+  std::vector<std::string>                m_Warnings;
+  bool                                    m_Initialized{ false };
+};
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkCardiacMotionAnalyzer.hxx"
+#endif
+
+#endif
