@@ -27,6 +27,7 @@ itk_module(DeformableBiomechanicalModels
     ITKIOMeshVTK
     ITKIOMeta
     ITKIONIFTI
+    ITKIOPNG
     ITKIOTransformBase
     ITKIOTransformInsightLegacy
   FACTORY_NAMES

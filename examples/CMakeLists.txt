@@ -7,6 +7,8 @@ set(DBM_EXAMPLES
   RasterizeModel
   RegisterModel
   DeformModel
+  TrackModel
+  CardiacMotionAnalysis
   )
 foreach(example ${DBM_EXAMPLES})
   add_executable(${example} ${example}.cxx)
@@ -17,3 +19,6 @@ foreach(example ${DBM_EXAMPLES})
     target_link_libraries(${example} PRIVATE ${DeformableBiomechanicalModels_LIBRARIES} ${ITK_LIBRARIES})
   endif()
 endforeach()
+# The figures of CardiacMotionAnalysis (volume curve, bull's-eye) are drawn by matplotlib through this script.
+target_compile_definitions(CardiacMotionAnalysis PRIVATE
+  DBM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_cardiac_motion.py")

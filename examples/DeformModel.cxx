@@ -20,6 +20,7 @@
 // "Displacement" array.
 
 #include "dbmExampleOptions.h"
+#include "dbmStudyIO.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkTensorMassDeformableMeshFilter.h"
@@ -39,12 +40,14 @@ void
 Usage(const char * name)
 {
   std::cout
-    << "Usage: " << name << " model.vtu image.nii.gz fitted.vtu [options]\n"
+    << "Usage: " << name << " model.vtu IMAGE fitted.vtu [options]\n"
+    << "IMAGE: a 3D image, or a cine DICOM folder or 4D image with --phase\n"
     << dbm_example::BoundaryOptionsHelp << "  (default extent 8 mm)\n"
     << "Mechanics:\n"
     << "  --young E --poisson NU   isotropic material (default 1, 0.3; only ratios to the weight matter)\n"
     << "  --weight W               external force weight relative to the local stiffness (default 0.03)\n"
     << "  --damping D              damping (default 1)\n"
+    << "  --phase N          phase of a cine DICOM folder or 4D image given as the image (required then)\n"
     << "  --iterations N           maximum steps (default 400)\n"
     << "  --tolerance T            stop when the mean vertex motion in a step falls below T mm (default 0.001)\n"
     << "  --no-preconditioning     plain explicit scheme under the Courant limit\n"
@@ -74,6 +77,7 @@ main(int argc, char * argv[])
   filter->SetExternalWeight(0.03);
   filter->SetDamping(1.0);
   filter->SetMaximumNumberOfIterations(400);
+  int phase = -1;
   for (int i = 4; i < argc; ++i)
   {
     const std::string option = argv[i];
@@ -102,6 +106,11 @@ main(int argc, char * argv[])
       need(1);
       filter->SetDamping(std::atof(argv[++i]));
     }
+    else if (option == "--phase")
+    {
+      need(1);
+      phase = static_cast<int>(dbm_example::ParseCount(option, argv[++i], 0, 100000));
+    }
     else if (option == "--iterations")
     {
       need(1);
@@ -127,11 +136,9 @@ main(int argc, char * argv[])
     auto modelReader = itk::BiomechanicalModelFileReader::New();
     modelReader->SetFileName(argv[1]);
     modelReader->Update();
-    auto imageReader = itk::ImageFileReader<ImageType>::New();
-    imageReader->SetFileName(argv[2]);
-    imageReader->Update();
+    const auto image = dbm_example::ReadFrame(argv[2], phase);
     filter->SetInput(modelReader->GetOutput());
-    filter->SetImage(imageReader->GetOutput());
+    filter->SetImage(image);
     filter->SetMaterials({ FilterType::Material::Isotropic(young, poisson) });
     filter->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
     filter->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);

@@ -15,21 +15,18 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-// RasterizeModel: rasterizes a tetrahedral model (.vtu/.vtk) onto the grid of an image (a file, or a DICOM
-// series folder) and writes the tetrahedron-id image; optionally reads the image back into the model as a
+// RasterizeModel: rasterizes a tetrahedral model (.vtu/.vtk) onto the grid of an image (a file, or one phase of
+// a cine DICOM folder) and writes the tetrahedron-id image; optionally reads the image back into the model as a
 // per-tetrahedron statistic (section 4) and writes the model with the new cell array.
 
+#include "dbmExampleOptions.h"
+#include "dbmStudyIO.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkImageToTetrahedronDataFilter.h"
 #include "itkMeshToImageRasterizer.h"
 
-#include "itkGDCMImageIO.h"
-#include "itkGDCMSeriesFileNames.h"
-#include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
-#include "itkImageSeriesReader.h"
-#include "itksys/SystemTools.hxx"
 
 #include <iostream>
 
@@ -41,7 +38,7 @@ void
 Usage(const char * name)
 {
   std::cout << "Usage: " << name << " model.vtu image ids.nii.gz [options]\n"
-            << "  image: any ITK image file (.nii.gz, .mha, ...) or a folder holding one DICOM series.\n"
+            << "  image: a 3D image file (.nii.gz, .mha, ...), or a cine DICOM folder or 4D image with --phase N.\n"
             << "  Writes ids.nii.gz: per voxel the id of the tetrahedron containing its centre, -1 outside.\n"
             << "Options:\n"
             << "  --coverage FILE       also write the fraction of each voxel inside the model (float)\n"
@@ -52,29 +49,6 @@ Usage(const char * name)
             << "  --output-model FILE   where to write the model with the new array (default model-with-data.vtu)\n";
 }
 
-ImageType::Pointer
-ReadImage(const std::string & path)
-{
-  if (itksys::SystemTools::FileIsDirectory(path))
-  {
-    auto names = itk::GDCMSeriesFileNames::New();
-    names->SetDirectory(path);
-    const auto & series = names->GetSeriesUIDs();
-    if (series.empty())
-    {
-      itkGenericExceptionMacro("no DICOM series in folder '" << path << "'");
-    }
-    auto reader = itk::ImageSeriesReader<ImageType>::New();
-    reader->SetImageIO(itk::GDCMImageIO::New());
-    reader->SetFileNames(names->GetFileNames(series.front()));
-    reader->Update();
-    return reader->GetOutput();
-  }
-  auto reader = itk::ImageFileReader<ImageType>::New();
-  reader->SetFileName(path);
-  reader->Update();
-  return reader->GetOutput();
-}
 } // namespace
 
 int
@@ -92,6 +66,7 @@ main(int argc, char * argv[])
   }
   std::string coverageFile, paintArray, paintFile, statistic, arrayName, outputModel = "model-with-data.vtu";
   bool        weighted = false;
+  int         phase = -1;
   for (int i = 4; i < argc; ++i)
   {
     const std::string option = argv[i];
@@ -104,6 +79,8 @@ main(int argc, char * argv[])
       paintArray = argv[++i];
       paintFile = argv[++i];
     }
+    else if (i + 1 < argc && option == "--phase")
+      phase = static_cast<int>(dbm_example::ParseCount(option, argv[++i], 0, 100000));
     else if (i + 1 < argc && option == "--coverage")
       coverageFile = argv[++i];
     else if (i + 1 < argc && option == "--statistic")
@@ -123,7 +100,7 @@ main(int argc, char * argv[])
     auto modelReader = itk::BiomechanicalModelFileReader::New();
     modelReader->SetFileName(argv[1]);
     modelReader->Update();
-    auto image = ReadImage(argv[2]);
+    const auto image = dbm_example::ReadFrame(argv[2], phase);
 
     using IdImageType = itk::Image<int, 3>;
     auto rasterizer = itk::MeshToImageRasterizer<IdImageType>::New();

@@ -19,6 +19,7 @@
 // with the symmetric ICP of section 3.2; writes the transformed model and the transform (ITK .tfm file).
 
 #include "dbmExampleOptions.h"
+#include "dbmStudyIO.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkSymmetricAffineICPRegistration.h"
@@ -40,13 +41,15 @@ void
 Usage(const char * name)
 {
   std::cout
-    << "Usage: " << name << " model.vtu image.nii.gz registered.vtu transform.tfm [options]\n"
+    << "Usage: " << name << " model.vtu IMAGE registered.vtu transform.tfm [options]\n"
+    << "IMAGE: a 3D image, or a cine DICOM folder or 4D image with --phase\n"
     << dbm_example::BoundaryOptionsHelp << "  (default extent 20 mm)\n"
     << "Registration:\n"
     << "  --criterion C         symmetric (default) or leastsquares\n"
     << "  --final-stage S       rigid, similarity or affine (default)\n"
     << "  --centre X Y Z --axis AX AY AZ\n"
     << "                        start by putting the model's centroid on the point and its long axis on the axis\n"
+    << "  --phase N       phase of a cine DICOM folder or 4D image given as the image (required then)\n"
     << "  --iterations N        maximum iterations per stage (default 50)\n";
 }
 } // namespace
@@ -71,6 +74,7 @@ main(int argc, char * argv[])
   bool                   align = false;
   itk::Point<double, 3>  centre;
   itk::Vector<double, 3> axis;
+  int                    phase = -1;
   for (int i = 5; i < argc; ++i)
   {
     const std::string option = argv[i];
@@ -107,6 +111,11 @@ main(int argc, char * argv[])
       for (unsigned int d = 0; d < 3; ++d)
         axis[d] = std::atof(argv[++i]);
     }
+    else if (option == "--phase")
+    {
+      need(1);
+      phase = static_cast<int>(dbm_example::ParseCount(option, argv[++i], 0, 100000));
+    }
     else if (option == "--iterations")
     {
       need(1);
@@ -123,11 +132,9 @@ main(int argc, char * argv[])
     auto modelReader = itk::BiomechanicalModelFileReader::New();
     modelReader->SetFileName(argv[1]);
     modelReader->Update();
-    auto imageReader = itk::ImageFileReader<ImageType>::New();
-    imageReader->SetFileName(argv[2]);
-    imageReader->Update();
+    const auto image = dbm_example::ReadFrame(argv[2], phase);
     registration->SetInput(modelReader->GetOutput());
-    registration->SetImage(imageReader->GetOutput());
+    registration->SetImage(image);
     registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
     registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
     if (align)

@@ -23,6 +23,7 @@
 
 #include "itkBoundaryPointSearch.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -38,6 +39,35 @@ RequireValues(int argc, char * argv[], int i, int n)
     std::cerr << "option " << argv[i] << " needs " << n << " value(s)\n";
     std::exit(1);
   }
+}
+
+/** The value of option `option` as a finite number within [minimum, maximum]; exits with a message naming the
+ * option and the text otherwise (atof would read "abc" as 0). */
+inline double
+ParseNumber(const std::string & option, const char * text, double minimum, double maximum)
+{
+  char *       end = nullptr;
+  const double value = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(value) || value < minimum || value > maximum)
+  {
+    std::cerr << "option " << option << ": '" << text << "' is not a number in [" << minimum << ", " << maximum
+              << "]\n";
+    std::exit(1);
+  }
+  return value;
+}
+
+/** The value of option `option` as a whole number within [minimum, maximum]. */
+inline unsigned int
+ParseCount(const std::string & option, const char * text, unsigned int minimum, unsigned int maximum)
+{
+  const double value = ParseNumber(option, text, minimum, maximum);
+  if (value != std::floor(value))
+  {
+    std::cerr << "option " << option << ": '" << text << "' is not a whole number\n";
+    std::exit(1);
+  }
+  return static_cast<unsigned int>(value);
 }
 
 constexpr const char * BoundaryOptionsHelp =

@@ -55,6 +55,14 @@ if(NOT DBM_ENABLE_SANITIZERS)
   set_tests_properties(DownstreamClient.FindPackageAndRun PROPERTIES TIMEOUT 900)
 endif()
 
+# The program users run, on the built-in phantom (examples are not built under the sanitizers).
+if(DBM_BUILD_EXAMPLES)
+  add_test(NAME CardiacMotionAnalysis.PhantomThroughTheProgram
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:CardiacMotionAnalysis>
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cma-phantom -P ${CMAKE_CURRENT_SOURCE_DIR}/programs/RunCardiacMotionAnalysis.cmake)
+  set_tests_properties(CardiacMotionAnalysis.PhantomThroughTheProgram PROPERTIES TIMEOUT 900)
+endif()
+
 if(DBM_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   add_subdirectory(benchmarks)
 endif()

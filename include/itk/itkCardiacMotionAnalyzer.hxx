@@ -47,12 +47,13 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   }
   m_Initializer->SetSequence(m_Sequence);
   m_Initializer->SetModality(m_Modality);
+  // Compute() brings the sequence's information up to date (its size may be unknown before, when streamed).
+  m_Initializer->Compute();
   const unsigned int frames = static_cast<unsigned int>(m_Sequence->GetLargestPossibleRegion().GetSize(3));
   if (m_StartFrame >= static_cast<int>(frames))
   {
     itkExceptionMacro("start frame " << m_StartFrame << " is beyond the sequence's " << frames << " frames");
   }
-  m_Initializer->Compute();
   if (!m_StartModel)
   {
     m_Initializer->ConfigureModelSource(m_ModelSource);
