@@ -2,7 +2,7 @@
 # side by side with its baselines BM_<Stage>_<Baseline> on the same arguments.
 # Run: build/test/benchmarks/bench_voronoi --benchmark_format=json
 find_package(benchmark REQUIRED)
-set(DBM_BENCHMARKS bench_voronoi bench_rasterizer bench_registration bench_tensormass)
+set(DBM_BENCHMARKS bench_voronoi bench_rasterizer bench_registration bench_tensormass bench_tracker)
 foreach(bench ${DBM_BENCHMARKS})
   add_executable(${bench} ${bench}.cxx)
   target_link_libraries(${bench} PRIVATE DeformableBiomechanicalModels ${ITK_LIBRARIES} benchmark::benchmark)
