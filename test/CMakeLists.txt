@@ -44,6 +44,11 @@ target_link_libraries(DeformableBiomechanicalModelsGTests PRIVATE DeformableBiom
   VTK::IOXML VTK::IOLegacy VTK::CommonDataModel GTest::gtest GTest::gtest_main)
 target_compile_options(DeformableBiomechanicalModelsGTests PRIVATE ${DBM_WARNING_FLAGS})
 target_compile_definitions(DeformableBiomechanicalModelsGTests PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}")
+# Under the sanitizers the longest accuracy runs (minutes each, several times slower instrumented) are skipped;
+# the same code paths run in the instrumented phantom tracking test.
+if(DBM_ENABLE_SANITIZERS)
+  target_compile_definitions(DeformableBiomechanicalModelsGTests PRIVATE DBM_SANITIZED=1)
+endif()
 gtest_discover_tests(DeformableBiomechanicalModelsGTests DISCOVERY_MODE PRE_TEST
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES TIMEOUT 600)
 

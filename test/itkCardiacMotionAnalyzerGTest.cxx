@@ -181,6 +181,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
 {
+#ifdef DBM_SANITIZED
+  GTEST_SKIP() << "accuracy run of several minutes: checked in the optimised build, not under the sanitizers";
+#endif
   // Nothing is tuned to the default phantom (EF 0.55, 800 ms, 15 frames): a failing heart at a fast rate and a
   // hyperdynamic one at a slow rate come out with their own EF.
   for (const auto & c : { std::array<double, 3>{ { 0.35, 600.0, 10 } }, std::array<double, 3>{ { 0.65, 1100.0, 12 } } })
@@ -281,6 +284,9 @@ ContourDistance(const dbm_sunnybrook::Patient & patient, const itk::Biomechanica
 
 TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
 {
+#ifdef DBM_SANITIZED
+  GTEST_SKIP() << "accuracy run of several minutes: checked in the optimised build, not under the sanitizers";
+#endif
   // Real hearts, nothing given but the study: volumes by disc summation over the slices the experts contoured
   // (the fitted cavity's section on each slice times the slice spacing), EF, and the distance of the expert
   // endocardial contour points to the fitted endocardium at ED and ES.
