@@ -49,6 +49,7 @@ Usage(const char * name)
     << "  --damping D              damping (default 1)\n"
     << "  --phase N          phase of a cine DICOM folder or 4D image given as the image (required then)\n"
     << "  --iterations N           maximum steps (default 400)\n"
+    << "  (from a cine study with no boundary option, the criteria are measured from the study)\n"
     << "  --tolerance T            stop when the mean vertex motion in a step falls below T mm (default 0.001)\n"
     << "  --no-preconditioning     plain explicit scheme under the Courant limit\n"
     << "  --fix-base               keep the basal vertices at their rest position\n";
@@ -77,13 +78,15 @@ main(int argc, char * argv[])
   filter->SetExternalWeight(0.03);
   filter->SetDamping(1.0);
   filter->SetMaximumNumberOfIterations(400);
-  int phase = -1;
+  int  phase = -1;
+  bool boundaryGiven = false;
   for (int i = 4; i < argc; ++i)
   {
     const std::string option = argv[i];
     const auto        need = [&](int n) { dbm_example::RequireValues(argc, argv, i, n); };
     if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
     {
+      boundaryGiven = boundaryGiven || option != "--modality";
       continue;
     }
     if (option == "--young")
@@ -142,6 +145,10 @@ main(int argc, char * argv[])
     filter->SetMaterials({ FilterType::Material::Isotropic(young, poisson) });
     filter->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
     filter->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
+    // From a cine study with no boundary option, the criteria come from its measured blood and myocardium levels.
+    if (!boundaryGiven && dbm_example::IsStudy(argv[2]))
+      dbm_example::MeasureStudy(argv[2], dbm_example::OptionValue(argc, argv, "--modality", "bright"))
+        ->ConfigureBoundarySearch(filter->GetModifiableBoundarySearch(), endo.Extent);
     if (fixBase)
     {
       std::vector<itk::IdentifierType> base;

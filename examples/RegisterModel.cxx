@@ -50,7 +50,10 @@ Usage(const char * name)
     << "  --centre X Y Z --axis AX AY AZ\n"
     << "                        start by putting the model's centroid on the point and its long axis on the axis\n"
     << "  --phase N       phase of a cine DICOM folder or 4D image given as the image (required then)\n"
-    << "  --iterations N        maximum iterations per stage (default 50)\n";
+    << "  --iterations N        maximum iterations per stage (default 50)\n"
+    << "From a cine study (a DICOM folder or a 4D image, with --phase) the boundary criteria and the start pose\n"
+    << "that are not given are measured from the study (LeftVentricleInitializer: the model's cavity onto the LV's).\n"
+    << "--centre is where the model's vertex centroid goes (mm), --axis the long axis from the apex to the base.\n";
 }
 } // namespace
 
@@ -75,12 +78,14 @@ main(int argc, char * argv[])
   itk::Point<double, 3>  centre;
   itk::Vector<double, 3> axis;
   int                    phase = -1;
+  bool                   boundaryGiven = false;
   for (int i = 5; i < argc; ++i)
   {
     const std::string option = argv[i];
     const auto        need = [&](int n) { dbm_example::RequireValues(argc, argv, i, n); };
     if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
     {
+      boundaryGiven = boundaryGiven || option != "--modality";
       continue;
     }
     if (option == "--criterion")
@@ -137,6 +142,13 @@ main(int argc, char * argv[])
     registration->SetImage(image);
     registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
     registration->GetModifiableBoundarySearch()->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
+    // From a cine study, what the user did not give is measured (LeftVentricleInitializer): the boundary
+    // criteria from the blood and myocardium levels, the start pose from the LV's centre and axis.
+    dbm_example::InitializerType::Pointer initializer;
+    if ((!boundaryGiven || !align) && dbm_example::IsStudy(argv[2]))
+      initializer = dbm_example::MeasureStudy(argv[2], dbm_example::OptionValue(argc, argv, "--modality", "bright"));
+    if (initializer && !boundaryGiven)
+      initializer->ConfigureBoundarySearch(registration->GetModifiableBoundarySearch(), endo.Extent);
     if (align)
     {
       if (!(axis.GetNorm() > 0.0))
@@ -146,6 +158,8 @@ main(int argc, char * argv[])
       }
       registration->SetInitialTransform(RegistrationType::ComputeAxisAlignment(modelReader->GetOutput(), centre, axis));
     }
+    else if (initializer)
+      registration->SetInitialTransform(initializer->ComputeInitialTransform(modelReader->GetOutput()));
     auto progress = itk::CStyleCommand::New();
     progress->SetConstCallback([](const itk::Object * caller, const itk::EventObject &, void *) {
       const auto * r = static_cast<const RegistrationType *>(caller);

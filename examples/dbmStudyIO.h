@@ -24,6 +24,7 @@
 #include "itkBiomechanicalModelSeriesWriter.h"
 #include "itkCardiacMotionAnalyzer.h"
 #include "itkCineImageSeriesReader.h"
+#include "itkLeftVentricleInitializer.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
 #include "itkSequenceFrameExtractor.h"
@@ -112,6 +113,51 @@ ReadFrame(const std::string & input, int phase, const std::string & series = "")
   if (static_cast<unsigned int>(phase) >= frames)
     itkGenericExceptionMacro("--phase " << phase << " is beyond the " << frames << " phases of " << input);
   return itk::SequenceFrameExtractor<SequenceType>::Extract(sequence, static_cast<unsigned int>(phase));
+}
+
+/** Whether the input is a cine study (a folder, or an image file of more than one time frame). */
+inline bool
+IsStudy(const std::string & input)
+{
+  if (itksys::SystemTools::FileIsDirectory(input))
+    return true;
+  auto io = itk::ImageIOFactory::CreateImageIO(input.c_str(), itk::ImageIOFactory::FileModeEnum::ReadMode);
+  if (!io)
+    itkGenericExceptionMacro("cannot read " << input << " as an image");
+  io->SetFileName(input);
+  io->ReadImageInformation();
+  return io->GetNumberOfDimensions() == 4 && io->GetDimensions(3) > 1;
+}
+
+using InitializerType = itk::LeftVentricleInitializer<SequenceType>;
+
+/** The LV found in a cine study by LeftVentricleInitializer (the modality: bright, black or spect), from which
+ * the single-frame tools take what the user did not give: the boundary criteria and the model's start pose. */
+inline InitializerType::Pointer
+MeasureStudy(const std::string & input, const std::string & modality, const std::string & series = "")
+{
+  bool       fromDicom = false;
+  const auto sequence = ReadSequence(input, series, fromDicom);
+  auto       initializer = InitializerType::New();
+  initializer->SetSequence(sequence);
+  initializer->SetModality(modality == "black"   ? InitializerType::ModalityType::BlackBloodMR
+                           : modality == "spect" ? InitializerType::ModalityType::SPECT
+                                                 : InitializerType::ModalityType::BrightBloodMR);
+  initializer->Compute();
+  std::cerr << "measured from the study: LV centre " << initializer->GetCentre() << " mm, long axis (apex to base) "
+            << initializer->GetLongAxis() << ", blood " << initializer->GetBloodIntensity() << ", myocardium "
+            << initializer->GetMyocardiumIntensity() << ", ED frame " << initializer->GetEndDiastolicFrame() << "\n";
+  return initializer;
+}
+
+/** The value of option `name` in argv, or `fallback`. */
+inline std::string
+OptionValue(int argc, char * argv[], const std::string & name, const std::string & fallback)
+{
+  for (int i = 1; i + 1 < argc; ++i)
+    if (argv[i] == name)
+      return argv[i + 1];
+  return fallback;
 }
 
 /** bright, black or spect as the analyzer's modality; exits with a message otherwise. */
