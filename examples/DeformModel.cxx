@@ -92,22 +92,22 @@ main(int argc, char * argv[])
     if (option == "--young")
     {
       need(1);
-      young = std::atof(argv[++i]);
+      young = dbm_example::ParseNumber(option, argv[++i], 1e-12, 1e12);
     }
     else if (option == "--poisson")
     {
       need(1);
-      poisson = std::atof(argv[++i]);
+      poisson = dbm_example::ParseNumber(option, argv[++i], -0.99, 0.499);
     }
     else if (option == "--weight")
     {
       need(1);
-      filter->SetExternalWeight(std::atof(argv[++i]));
+      filter->SetExternalWeight(dbm_example::ParseNumber(option, argv[++i], 0.0, 1e3));
     }
     else if (option == "--damping")
     {
       need(1);
-      filter->SetDamping(std::atof(argv[++i]));
+      filter->SetDamping(dbm_example::ParseNumber(option, argv[++i], 0.0, 1e3));
     }
     else if (option == "--phase")
     {
@@ -117,12 +117,12 @@ main(int argc, char * argv[])
     else if (option == "--iterations")
     {
       need(1);
-      filter->SetMaximumNumberOfIterations(static_cast<unsigned int>(std::atoi(argv[++i])));
+      filter->SetMaximumNumberOfIterations(dbm_example::ParseCount(option, argv[++i], 1, 10000000));
     }
     else if (option == "--tolerance")
     {
       need(1);
-      filter->SetConvergenceTolerance(std::atof(argv[++i]));
+      filter->SetConvergenceTolerance(dbm_example::ParseNumber(option, argv[++i], 0.0, 100.0));
     }
     else if (option == "--no-preconditioning")
       filter->PreconditioningOff();

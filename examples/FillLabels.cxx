@@ -17,6 +17,7 @@
  *=========================================================================*/
 // FillLabels: exact nearest-label (Voronoi) fill of a 3D label image with VoronoiLabelFill (section 4.1.1).
 
+#include "dbmExampleOptions.h"
 #include "itkVoronoiLabelFill.h"
 
 #include "itkImageFileReader.h"
@@ -72,7 +73,8 @@ main(int argc, char * argv[])
     const char * value = argv[++i];
     if (option == "--background")
     {
-      filter->SetBackgroundValue(std::atoi(value));
+      filter->SetBackgroundValue(
+        static_cast<int>(dbm_example::ParseNumber(option, value, -2147483648.0, 2147483647.0)));
     }
     else if (option == "--mask")
     {
@@ -80,7 +82,7 @@ main(int argc, char * argv[])
     }
     else if (option == "--max-distance")
     {
-      filter->SetMaximumDistance(std::atof(value));
+      filter->SetMaximumDistance(dbm_example::ParseNumber(option, value, 0.0, 1e9));
     }
     else if (option == "--distance")
     {

@@ -18,6 +18,7 @@
 // GeneratePhantom: writes a 4D cardiac phantom sequence (one file), its ground truth as CSV, and the generic
 // left-ventricle model, for trying the module's stages on data whose answer is known exactly.
 
+#include "dbmExampleOptions.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkCardiacPhantomImageSource.h"
 #include "itkLeftVentricleModelSource.h"
@@ -114,19 +115,19 @@ main(int argc, char * argv[])
     else if (option == "--modality")
       modality = value;
     else if (option == "--frames")
-      frames = std::atoi(value.c_str());
+      frames = static_cast<int>(dbm_example::ParseCount(option, value.c_str(), 1, 1000));
     else if (option == "--ef")
-      source->GetModifiablePhantom()->SetEjectionFraction(std::atof(value.c_str()));
+      source->GetModifiablePhantom()->SetEjectionFraction(dbm_example::ParseNumber(option, value.c_str(), 0.01, 0.95));
     else if (option == "--noise")
       noise = value;
     else if (option == "--snr")
-      source->SetSignalToNoiseRatio(std::atof(value.c_str()));
+      source->SetSignalToNoiseRatio(dbm_example::ParseNumber(option, value.c_str(), 0.1, 1e6));
     else if (option == "--shading")
-      source->SetShadingAmplitude(std::atof(value.c_str()));
+      source->SetShadingAmplitude(dbm_example::ParseNumber(option, value.c_str(), 0.0, 0.9));
     else if (option == "--supersampling")
-      source->SetSupersampling(static_cast<unsigned int>(std::atoi(value.c_str())));
+      source->SetSupersampling(dbm_example::ParseCount(option, value.c_str(), 1, 8));
     else if (option == "--seed")
-      source->SetSeed(std::strtoull(value.c_str(), nullptr, 10));
+      source->SetSeed(dbm_example::ParseCount(option, value.c_str(), 0, 4000000000u));
     else if (option == "--format")
       format = value;
     else

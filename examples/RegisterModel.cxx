@@ -107,14 +107,14 @@ main(int argc, char * argv[])
     {
       need(3);
       for (unsigned int d = 0; d < 3; ++d)
-        centre[d] = std::atof(argv[++i]);
+        centre[d] = dbm_example::ParseNumber(option, argv[++i], -1e6, 1e6);
       align = true;
     }
     else if (option == "--axis")
     {
       need(3);
       for (unsigned int d = 0; d < 3; ++d)
-        axis[d] = std::atof(argv[++i]);
+        axis[d] = dbm_example::ParseNumber(option, argv[++i], -1e6, 1e6);
     }
     else if (option == "--phase")
     {
@@ -124,7 +124,7 @@ main(int argc, char * argv[])
     else if (option == "--iterations")
     {
       need(1);
-      registration->SetMaximumIterationsPerStage(static_cast<unsigned int>(std::atoi(argv[++i])));
+      registration->SetMaximumIterationsPerStage(dbm_example::ParseCount(option, argv[++i], 1, 100000));
     }
     else
     {

@@ -101,18 +101,18 @@ ParseBoundaryOption(int argc, char * argv[], int & i, TParameters & endo, TParam
   else if (option == "--inside")
   {
     need(2);
-    endo.InsideMinimum = epi.InsideMinimum = std::atof(argv[++i]);
-    endo.InsideMaximum = epi.InsideMaximum = std::atof(argv[++i]);
+    endo.InsideMinimum = epi.InsideMinimum = ParseNumber(option, argv[++i], -1e30, 1e30);
+    endo.InsideMaximum = epi.InsideMaximum = ParseNumber(option, argv[++i], -1e30, 1e30);
   }
   else if (option == "--threshold")
   {
     need(1);
-    endo.GradientThreshold = epi.GradientThreshold = std::atof(argv[++i]);
+    endo.GradientThreshold = epi.GradientThreshold = ParseNumber(option, argv[++i], 0.0, 1e30);
   }
   else if (option == "--extent")
   {
     need(1);
-    endo.Extent = epi.Extent = std::atof(argv[++i]);
+    endo.Extent = epi.Extent = ParseNumber(option, argv[++i], 0.1, 200.0);
   }
   else
   {

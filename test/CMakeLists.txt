@@ -66,6 +66,14 @@ if(DBM_BUILD_EXAMPLES)
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:CardiacMotionAnalysis>
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cma-phantom -P ${CMAKE_CURRENT_SOURCE_DIR}/programs/RunCardiacMotionAnalysis.cmake)
   set_tests_properties(CardiacMotionAnalysis.PhantomThroughTheProgram PROPERTIES TIMEOUT 900)
+  # A value that is not a number is an error that names the option (atof read "abc" as 0).
+  add_test(NAME ExampleOptions.NotANumberNamesTheOption COMMAND GeneratePhantom --ef abc --output-dir unused)
+  add_test(NAME ExampleOptions.CountOutOfRangeNamesTheOption
+    COMMAND CardiacMotionAnalysis --phantom bffe --output-dir unused --iterations -1)
+  set_tests_properties(ExampleOptions.NotANumberNamesTheOption PROPERTIES
+    PASS_REGULAR_EXPRESSION "option --ef: 'abc' is not a number")
+  set_tests_properties(ExampleOptions.CountOutOfRangeNamesTheOption PROPERTIES
+    PASS_REGULAR_EXPRESSION "option --iterations: '-1' is not a number in \\[1, 1e\\+06\\]")
 endif()
 
 if(DBM_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)

@@ -28,6 +28,7 @@
 #include "itksys/SystemTools.hxx"
 
 #include <array>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -107,8 +108,14 @@ Load(const std::string & name)
       io->ReadImageInformation();
       std::string instance;
       io->GetValueFromTag("0020|0013", instance);
-      char number[8];
-      std::snprintf(number, sizeof(number), "%04d", std::stoi(instance));
+      char       number[8];
+      char *     end = nullptr;
+      const long n = std::strtol(instance.c_str(), &end, 10);
+      if (end == instance.c_str() || n < 0 || n > 9999)
+      {
+        itkGenericExceptionMacro("InstanceNumber '" << instance << "' of " << index.Files[k][t] << " is not a number");
+      }
+      std::snprintf(number, sizeof(number), "%04ld", n);
       const std::string stem = Root() + "/" + name + "/%s/IM-0001-" + number + "-%s-manual.txt";
       char              path[1024];
       std::snprintf(path, sizeof(path), stem.c_str(), "i-contours", "icontour");
