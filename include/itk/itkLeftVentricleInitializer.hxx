@@ -680,11 +680,11 @@ LeftVentricleInitializer<TSequence>::Compute()
   std::vector<double> sortedHarmonic = harmonic;
   std::nth_element(
     sortedHarmonic.begin(), sortedHarmonic.begin() + 99 * sortedHarmonic.size() / 100, sortedHarmonic.end());
-  const double level = sortedHarmonic[99 * sortedHarmonic.size() / 100];
+  const double harmonicLevel = sortedHarmonic[99 * sortedHarmonic.size() / 100];
   double       hx = 0, hy = 0, hw = 0;
   for (size_t j = 0; j < harmonic.size(); ++j)
   {
-    if (harmonic[j] >= level && harmonic[j] > 0)
+    if (harmonic[j] >= harmonicLevel && harmonic[j] > 0)
     {
       const size_t i = j % sliceSize;
       hx += harmonic[j] * (i % X);

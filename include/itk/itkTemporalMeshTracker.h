@@ -19,6 +19,7 @@
 #define itkTemporalMeshTracker_h
 
 #include "itkBiomechanicalModel.h"
+#include "itkImage.h"
 #include "itkProcessObject.h"
 #include "itkSymmetricAffineICPRegistration.h"
 #include "itkTensorMassDeformableMeshFilter.h"
