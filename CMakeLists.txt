@@ -2,9 +2,13 @@ cmake_minimum_required(VERSION 3.16.3)
 # ITK's CMake configuration needs the C language as well as C++.
 project(DeformableBiomechanicalModels VERSION 0.1.0 LANGUAGES C CXX)
 
+# The library requires C++14 of itself and its users (target_compile_features in src/). Standalone, the whole
+# build is strict C++14 (-std=c++14, not GCC's default gnu++17), so a C++17 construct fails here as it would in
+# ITK 5.2's tree, which compiles with CMAKE_CXX_STANDARD 11 plus the features a module requires.
 if(NOT CMAKE_CXX_STANDARD)
-  set(CMAKE_CXX_STANDARD 14) # ITK 5.2's own standard; the module stays within it.
+  set(CMAKE_CXX_STANDARD 14)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
 endif()
 
 option(DBM_ENABLE_SANITIZERS "Build the module, tests and examples with AddressSanitizer and UBSan" OFF)
@@ -25,10 +29,39 @@ set(DeformableBiomechanicalModels_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/inclu
                                                ${CMAKE_CURRENT_BINARY_DIR}/include)
 set(DeformableBiomechanicalModels_LIBRARIES DeformableBiomechanicalModels)
 set(DeformableBiomechanicalModels_SYSTEM_INCLUDE_DIRS "")
+file(GLOB DBM_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/itk/*.h
+     ${CMAKE_CURRENT_SOURCE_DIR}/include/itk/*.hxx)
+
+# In ITK's modes the library links VTK (privately, but a static library carries it in its link interface):
+# ITK's module file, read by every find_package(ITK), finds VTK for the consumer before it loads the targets.
+set(DeformableBiomechanicalModels_EXPORT_CODE_BUILD "
+if(NOT VTK_DIR)
+  set(VTK_DIR \"${VTK_DIR}\")
+endif()
+find_package(VTK 9 REQUIRED COMPONENTS IOXML IOLegacy CommonDataModel CommonCore)
+")
+set(DeformableBiomechanicalModels_EXPORT_CODE_INSTALL "${DeformableBiomechanicalModels_EXPORT_CODE_BUILD}")
+
+# ITK's macros install include/ as it is, so include/itk/ would land one level below the module's installed
+# include directory: install the headers flat beside ITK's, and remove the copy one level down.
+macro(dbm_install_headers_flat)
+  install(FILES ${DBM_PUBLIC_HEADERS} DESTINATION ${DeformableBiomechanicalModels_INSTALL_INCLUDE_DIR}
+          COMPONENT Development)
+  foreach(_header ${DBM_PUBLIC_HEADERS})
+    get_filename_component(_name ${_header} NAME)
+    install(CODE "file(REMOVE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${DeformableBiomechanicalModels_INSTALL_INCLUDE_DIR}/itk/${_name}\")"
+            COMPONENT Development)
+  endforeach()
+  install(CODE "file(GLOB _left \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${DeformableBiomechanicalModels_INSTALL_INCLUDE_DIR}/itk/*\")
+if(NOT _left)
+  file(REMOVE_RECURSE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${DeformableBiomechanicalModels_INSTALL_INCLUDE_DIR}/itk\")
+endif()" COMPONENT Development)
+endmacro()
 
 if(ITK_SOURCE_DIR AND NOT DBM_STANDALONE)
   # Mode 1: inside ITK's source tree (Modules/Remote or Modules/External).
   itk_module_impl()
+  dbm_install_headers_flat()
   return()
 endif()
 
@@ -37,6 +70,7 @@ if(EXISTS "${ITK_CMAKE_DIR}/ITKModuleExternal.cmake" AND NOT DBM_FORCE_STANDALON
   # Mode 2: against an ITK build tree; ITK's macros build the library, tests and wrapping.
   list(APPEND CMAKE_MODULE_PATH ${ITK_CMAKE_DIR})
   include(ITKModuleExternal)
+  dbm_install_headers_flat()
   return()
 endif()
 
@@ -71,7 +105,9 @@ set(DBM_INSTALL_INCLUDE_DIR ${CMAKE_INSTALL_INCLUDEDIR}/DeformableBiomechanicalM
 set(DBM_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/DeformableBiomechanicalModels)
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set(DBM_WARNING_FLAGS -Wall -Wextra)
+  # The warnings ITK's tree compiles modules with (ITKSetStandardCompilerFlags.cmake), so they show here first.
+  set(DBM_WARNING_FLAGS -Wall -Wextra -Wshadow -Wcast-align -Wformat=2 -Wpointer-arith -Wunused -Wwrite-strings
+                        -Woverloaded-virtual)
 endif()
 
 add_subdirectory(src)
