@@ -97,6 +97,12 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/itk-module.cmake)
 # ITKGoogleTest exports no library in Debian's ITK: GoogleTest comes from find_package(GTest).
 list(REMOVE_ITEM DBM_ITK_TEST_DEPENDS ITKGoogleTest)
 find_package(ITK 5.2 REQUIRED COMPONENTS ${DBM_ITK_DEPENDS} ${DBM_ITK_TEST_DEPENDS})
+# The library links its own dependencies only (ITK_LIBRARIES also holds the tests' ITKTestKernel, IO, ...).
+set(DBM_ITK_LIBRARIES "")
+foreach(_module ${DBM_ITK_DEPENDS})
+  list(APPEND DBM_ITK_LIBRARIES ${${_module}_LIBRARIES})
+endforeach()
+list(REMOVE_DUPLICATES DBM_ITK_LIBRARIES)
 # Registers ITK's image/mesh/transform IO factories ("Could not create IO object" otherwise).
 include(${ITK_USE_FILE})
 

@@ -35,7 +35,7 @@ target_include_directories(DeformableBiomechanicalModels PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/itk>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${DBM_INSTALL_INCLUDE_DIR}>)
-target_link_libraries(DeformableBiomechanicalModels PUBLIC ${ITK_LIBRARIES}
+target_link_libraries(DeformableBiomechanicalModels PUBLIC ${DBM_ITK_LIBRARIES}
   PRIVATE VTK::IOXML VTK::IOLegacy VTK::CommonDataModel VTK::CommonCore)
 target_compile_features(DeformableBiomechanicalModels PUBLIC cxx_std_14)
 target_compile_options(DeformableBiomechanicalModels PRIVATE ${DBM_WARNING_FLAGS})

@@ -1,6 +1,15 @@
 cmake_minimum_required(VERSION 3.16.3)
 project(DownstreamClient LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 14)
+# A program that uses ITK's PNG IO and the module: finding the module must not narrow ITK_LIBRARIES or the IO
+# factories that ITK_USE_FILE registers to the module's dependencies (ITKIOPNG is not one of them). (Not all
+# of ITK: Debian's ITK then links FFTW, which is not installed.)
+find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOPNG)
 find_package(DeformableBiomechanicalModels REQUIRED)
+include(${ITK_USE_FILE})
+get_target_property(_interface DeformableBiomechanicalModels::DeformableBiomechanicalModels INTERFACE_LINK_LIBRARIES)
+if(_interface MATCHES "ITKTestKernel|GTest")
+  message(FATAL_ERROR "the module's exported target links a test library: ${_interface}")
+endif()
 add_executable(DownstreamClient DownstreamClient.cxx)
-target_link_libraries(DownstreamClient PRIVATE DeformableBiomechanicalModels::DeformableBiomechanicalModels)
+target_link_libraries(DownstreamClient PRIVATE DeformableBiomechanicalModels::DeformableBiomechanicalModels ${ITK_LIBRARIES})

@@ -1,7 +1,10 @@
 // A downstream program: builds a unit cube of 6 tetrahedra, writes it through the installed module,
-// reads it back through a reader in a pipeline, and checks what it gets against the known cube.
+// reads it back through a reader in a pipeline, and checks what it gets against the known cube. It also
+// writes and reads a PNG through ITK's factories, which finding the module must leave registered.
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
 #include "itkTetrahedralMeshTopology.h"
 
 #include <cmath>
@@ -46,7 +49,17 @@ main(int argc, char * argv[])
                     reader->GetOutput()->GetRegionLabel(3) == 17;
     std::cout << "boundary triangles " << topology.GetBoundaryTriangles().size() << ", edges "
               << topology.GetEdges().size() << ", label " << reader->GetOutput()->GetRegionLabel(3) << std::endl;
-    return ok ? 0 : 1;
+    using SliceType = itk::Image<unsigned char, 2>;
+    auto                slice = SliceType::New();
+    SliceType::SizeType size = { { 5, 3 } };
+    slice->SetRegions(size);
+    slice->Allocate();
+    slice->FillBuffer(17);
+    const std::string png = std::string(argv[1]) + ".png";
+    itk::WriteImage(slice, png);
+    const bool pngOk = itk::ReadImage<SliceType>(png)->GetPixel({ { 4, 2 } }) == 17;
+    std::cout << "PNG through ITK's factories: " << (pngOk ? "read back" : "wrong") << std::endl;
+    return ok && pngOk ? 0 : 1;
   }
   catch (const itk::ExceptionObject & e)
   {
