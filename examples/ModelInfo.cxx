@@ -22,6 +22,7 @@
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
+#include "itkVentricularFunction.h"
 
 #include <cstring>
 #include <iostream>
@@ -35,6 +36,8 @@ Usage(const char * name)
   std::cout << "Usage: " << name << " model.vtu [--output converted.vtk]\n"
             << "  Prints vertex and tetrahedron counts, total volume, the smallest radius ratio and dihedral\n"
             << "  angle, the boundary surface, and every named array of a tetrahedral model (.vtu or .vtk).\n"
+            << "  Coordinates are taken as mm: volumes are in mm^3 and mL. A model with an LV endocardium and a\n"
+            << "  base (SurfaceTag) also gets its LV cavity volume (closed by the basal cap) and myocardial mass.\n"
             << "  --output FILE   also write the model to FILE (.vtu or .vtk), every array kept\n";
 }
 } // namespace
@@ -84,11 +87,27 @@ main(int argc, char * argv[])
     }
     std::cout << "vertices: " << model->GetNumberOfPoints() << "\n"
               << "tetrahedra: " << model->GetNumberOfCells() << "\n"
-              << "volume: " << volume << "\n"
+              << "volume: " << volume << " mm^3 (" << volume / 1000.0 << " mL)\n"
               << "smallest radius ratio: " << minRatio << "\n"
               << "smallest dihedral angle (deg): " << minAngle << "\n"
               << "boundary triangles: " << topology.GetBoundaryTriangles().size() << "\n"
               << "surface vertices: " << topology.GetSurfaceVertices().size() << "\n";
+    bool endocardium = false, base = false;
+    if (model->HasPointArray(itk::BiomechanicalModel::SurfaceTagName))
+    {
+      for (itk::SizeValueType i = 0; i < model->GetNumberOfPoints(); ++i)
+      {
+        const int tag = model->GetSurfaceTag(i);
+        endocardium = endocardium || (tag & static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV));
+        base = base || (tag & static_cast<int>(itk::SurfaceTagFlag::Base));
+      }
+    }
+    if (endocardium && base)
+    {
+      std::cout << "LV cavity volume: " << itk::VentricularFunction::CavityVolume(model, topology) / 1000.0 << " mL\n"
+                << "myocardial mass: " << itk::VentricularFunction::MyocardialMass(model) << " g (density "
+                << itk::VentricularFunction::MyocardialDensity << " g/mL)\n";
+    }
     for (const auto & a : model->GetPointArrays())
     {
       std::cout << "point array: " << a.first << " (" << a.second.NumberOfComponents << " components)\n";

@@ -160,8 +160,9 @@ main(int argc, char * argv[])
     }
     else if (initializer)
       registration->SetInitialTransform(initializer->ComputeInitialTransform(modelReader->GetOutput()));
+    // The filter invokes its events as a non-const object, so the command's non-const callback is the one called.
     auto progress = itk::CStyleCommand::New();
-    progress->SetConstCallback([](const itk::Object * caller, const itk::EventObject &, void *) {
+    progress->SetCallback([](itk::Object * caller, const itk::EventObject &, void *) {
       const auto * r = static_cast<const RegistrationType *>(caller);
       const char * stage[3] = { "rigid", "similarity", "affine" };
       std::cout << stage[static_cast<int>(r->GetCurrentStage())] << " " << r->GetCurrentIteration() << ": "

@@ -66,6 +66,11 @@ if(DBM_BUILD_EXAMPLES)
     COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:CardiacMotionAnalysis>
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cma-phantom -P ${CMAKE_CURRENT_SOURCE_DIR}/programs/RunCardiacMotionAnalysis.cmake)
   set_tests_properties(CardiacMotionAnalysis.PhantomThroughTheProgram PROPERTIES TIMEOUT 900)
+  add_test(NAME RegisterModel.ReportsEveryIterationAndModelInfoTheCavity
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:RegisterModel> -DGENERATE_PHANTOM=$<TARGET_FILE:GeneratePhantom>
+            -DMODEL_INFO=$<TARGET_FILE:ModelInfo>
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/register-model -P ${CMAKE_CURRENT_SOURCE_DIR}/programs/RunRegisterModel.cmake)
+  set_tests_properties(RegisterModel.ReportsEveryIterationAndModelInfoTheCavity PROPERTIES TIMEOUT 600)
   # A value that is not a number is an error that names the option (atof read "abc" as 0).
   add_test(NAME ExampleOptions.NotANumberNamesTheOption COMMAND GeneratePhantom --ef abc --output-dir unused)
   add_test(NAME ExampleOptions.CountOutOfRangeNamesTheOption
