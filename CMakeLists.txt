@@ -112,8 +112,8 @@ set(DBM_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/DeformableBiomechanicalM
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # The warnings ITK's tree compiles modules with (ITKSetStandardCompilerFlags.cmake), so they show here first.
-  set(DBM_WARNING_FLAGS -Wall -Wextra -Wshadow -Wcast-align -Wformat=2 -Wpointer-arith -Wunused -Wwrite-strings
-                        -Woverloaded-virtual)
+  set(DBM_WARNING_FLAGS -Wall -Wextra -Wshadow -Wcast-align -Wformat=2 -Wno-format-nonliteral -Wpointer-arith -Wunused
+                        -Wwrite-strings -Woverloaded-virtual)
 endif()
 
 add_subdirectory(src)

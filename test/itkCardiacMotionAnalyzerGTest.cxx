@@ -175,8 +175,9 @@ INSTANTIATE_TEST_SUITE_P(
   // Strain: issue 10 asks 0.03 per segment; measured Err 0.19, Ecc 0.042, Ell 0.080 (worst segments apical, where
   // only normal image forces act on a thin wall): bounds just above.
   ::testing::Values(PhantomCase{ dbm_registration::Modality::BrightBlood, 1.0, 0.02, 0.5, { 0.25, 0.06, 0.12 } }),
-  [](const ::testing::TestParamInfo<PhantomCase> & info) {
-    return info.param.Modality == dbm_registration::Modality::BrightBlood ? std::string("bFFE") : std::string("other");
+  [](const ::testing::TestParamInfo<PhantomCase> & testCase) {
+    return testCase.param.Modality == dbm_registration::Modality::BrightBlood ? std::string("bFFE")
+                                                                              : std::string("other");
   });
 
 TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)

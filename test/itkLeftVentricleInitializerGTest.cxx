@@ -177,8 +177,8 @@ INSTANTIATE_TEST_SUITE_P(
           1.05 },
     Case{ "SPECT", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 0, 0, 1 },
     Case{ "SPECT shifted", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 10, 5, 0.9 }),
-  [](const ::testing::TestParamInfo<Case> & info) {
-    std::string name = info.param.Name;
+  [](const ::testing::TestParamInfo<Case> & testCase) {
+    std::string name = testCase.param.Name;
     for (auto & ch : name)
       if (!std::isalnum(static_cast<unsigned char>(ch)))
         ch = '_';
@@ -255,9 +255,9 @@ TEST(LeftVentricleInitializer, FindsTheVentricleOfTheSunnybrookPatients)
     EXPECT_NEAR(initializer->GetBloodIntensity() / median(blood), 1.0, 0.2);
     EXPECT_NEAR(initializer->GetMyocardiumIntensity() / median(myocardium), 1.0, 0.2);
     // The README's frames, or a neighbour whose blood volume is within 3 %.
-    const auto near = [&](unsigned int found, unsigned int expected) {
-      const int d = std::abs(static_cast<int>(found) - static_cast<int>(expected));
-      return found == expected || ((d == 1 || d == 19) && std::abs(curve[found] / curve[expected] - 1.0) < 0.03);
+    const auto near = [&](unsigned int frame, unsigned int expected) {
+      const int d = std::abs(static_cast<int>(frame) - static_cast<int>(expected));
+      return frame == expected || ((d == 1 || d == 19) && std::abs(curve[frame] / curve[expected] - 1.0) < 0.03);
     };
     EXPECT_TRUE(near(ed, p.EndDiastolicPhase)) << curve[ed] << " vs " << curve[p.EndDiastolicPhase];
     EXPECT_TRUE(near(es, p.EndSystolicPhase)) << curve[es] << " vs " << curve[p.EndSystolicPhase];

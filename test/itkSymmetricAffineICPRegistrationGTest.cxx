@@ -262,13 +262,13 @@ TEST(SymmetricAffineICPRegistration, RecoversAKnownMotionOfAnImageMadeFromTheMod
   registration->SetFinalStage(RegistrationType::StageType::Similarity);
   registration->SetConvergenceTolerance(0.005); // noise-free: converge tightly
   registration->SetMaximumIterationsPerStage(100);
-  SearchType::SurfaceParameters p;
-  p.Extent = 15.0;
-  p.InsideMinimum = 500; // the model's side is the bright wall
-  p.GradientThreshold = 50;
-  p.GradientSign = -1;
+  SearchType::SurfaceParameters surface;
+  surface.Extent = 15.0;
+  surface.InsideMinimum = 500; // the model's side is the bright wall
+  surface.GradientThreshold = 50;
+  surface.GradientSign = -1;
   for (const auto s : { Surface::EndocardiumLV, Surface::Epicardium })
-    registration->GetModifiableBoundarySearch()->SetSurfaceParameters(s, p);
+    registration->GetModifiableBoundarySearch()->SetSurfaceParameters(s, surface);
   unsigned int iterations = 0;
   auto         observer = itk::CStyleCommand::New();
   observer->SetCallback(
