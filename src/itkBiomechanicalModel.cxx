@@ -88,6 +88,23 @@ BiomechanicalModel::SetGeometry(const std::vector<PointType> &               poi
   m_CellArrays.clear();
 }
 
+const BiomechanicalModel *
+BiomechanicalModel::FromInput(const DataObject * input, const std::string & inputName)
+{
+  if (input == nullptr)
+  {
+    return nullptr;
+  }
+  const auto * model = dynamic_cast<const BiomechanicalModel *>(input);
+  if (model == nullptr)
+  {
+    itkGenericExceptionMacro("the " << inputName << " is an itk::" << input->GetNameOfClass()
+                                    << ", not an itk::BiomechanicalModel: read it with BiomechanicalModelFileReader or "
+                                       "copy its points and tetrahedra into a model (SetGeometry)");
+  }
+  return model;
+}
+
 void
 BiomechanicalModel::CheckTetrahedra() const
 {

@@ -34,7 +34,7 @@ BiomechanicalModelFileWriter::SetInput(const BiomechanicalModel * model)
 const BiomechanicalModel *
 BiomechanicalModelFileWriter::GetInput() const
 {
-  return itkDynamicCastInDebugMode<const BiomechanicalModel *>(this->ProcessObject::GetInput(0));
+  return BiomechanicalModel::FromInput(this->ProcessObject::GetInput(0), "writer's input");
 }
 
 void

@@ -54,8 +54,9 @@ MyocardialStrainFilter::GenerateData()
 {
   using Matrix3 = TensorMassStiffness::Matrix3;
   using Vector3 = TensorMassStiffness::Vector3;
-  const ModelType * deformed = this->GetInput();
-  const ModelType * reference = this->GetReference();
+  const ModelType * deformed = ModelType::FromInput(this->ProcessObject::GetInput(0), "strain filter's deformed model");
+  const ModelType * reference =
+    ModelType::FromInput(this->ProcessObject::GetInput("Reference"), "strain filter's reference");
   if (deformed == nullptr || reference == nullptr)
   {
     itkExceptionMacro("a deformed model (input 0) and a reference model are needed");

@@ -263,3 +263,15 @@ TEST(BiomechanicalModel, NonTetrahedralCellIsRejected)
   const std::string text = dbm_test::ExceptionText([&] { model->GetTetrahedra(); });
   EXPECT_NE(text.find("cell 6 is not a tetrahedron"), std::string::npos) << text;
 }
+
+// A plain itk::Mesh reaching a stage's model input is named, not read past as a model.
+TEST(BiomechanicalModel, FromInputNamesAPlainMesh)
+{
+  EXPECT_EQ(itk::BiomechanicalModel::FromInput(nullptr, "input"), nullptr);
+  const auto cube = dbm_test::MakeCube();
+  EXPECT_EQ(itk::BiomechanicalModel::FromInput(cube.GetPointer(), "input"), cube.GetPointer());
+  auto         mesh = itk::Mesh<double, 3>::New();
+  const auto   text = dbm_test::ExceptionText([&] { itk::BiomechanicalModel::FromInput(mesh, "deformed model"); });
+  const char * expected = "the deformed model is an itk::Mesh, not an itk::BiomechanicalModel";
+  EXPECT_NE(text.find(expected), std::string::npos) << text;
+}

@@ -482,3 +482,39 @@ TEST(MeshToImageRasterizer, MeshOutsideTheGridAndBadInput)
   text = dbm_test::ExceptionText([&] { explicitGrid->Update(); });
   EXPECT_NE(text.find("spacing along axis 2 is 0"), std::string::npos) << text;
 }
+
+namespace
+{
+// Sets any data object as input 0, as a wrapped or derived caller can.
+class AnyInputRasterizer : public RasterizerType
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(AnyInputRasterizer);
+  using Self = AnyInputRasterizer;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(AnyInputRasterizer, MeshToImageRasterizer);
+  void
+  SetAnyInput(itk::DataObject * input)
+  {
+    this->SetNthInput(0, input);
+  }
+
+protected:
+  AnyInputRasterizer() = default;
+  ~AnyInputRasterizer() override = default;
+};
+} // namespace
+
+TEST(MeshToImageRasterizer, APlainMeshAsInputIsNamed)
+{
+  auto rasterizer = AnyInputRasterizer::New();
+  auto mesh = itk::Mesh<double, 3>::New();
+  rasterizer->SetAnyInput(mesh);
+  auto grid = IdImageType::New();
+  grid->SetRegions(IdImageType::SizeType{ { 4, 4, 4 } });
+  rasterizer->SetReferenceImage(grid);
+  const auto text = dbm_test::ExceptionText([&] { rasterizer->Update(); });
+  EXPECT_NE(text.find("rasterizer's input model is an itk::Mesh, not an itk::BiomechanicalModel"), std::string::npos)
+    << text;
+}

@@ -151,6 +151,12 @@ public:
   void
   CheckTetrahedra() const;
 
+  /** The model behind a pipeline input: nullptr when there is none, an itk::ExceptionObject naming its class
+   * when the input is another data object (a plain itk::Mesh has none of the model's arrays; a static cast
+   * would read past it). The stages call it on their model inputs. */
+  static const BiomechanicalModel *
+  FromInput(const DataObject * input, const std::string & inputName);
+
   /** CheckTetrahedra() and GetTetrahedra() in one pass over the cells. */
   std::vector<TetrahedronConnectivity>
   GetCheckedTetrahedra() const;

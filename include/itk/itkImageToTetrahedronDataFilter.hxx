@@ -177,7 +177,7 @@ void
 ImageToTetrahedronDataFilter<TImage>::GenerateData()
 {
   using namespace ImageToTetrahedronDataFilterDetail;
-  const ModelType * input = this->GetInput();
+  const ModelType * input = ModelType::FromInput(this->ProcessObject::GetInput(0), "sampler's input model");
   const ImageType * image = this->GetImage();
   ModelType *       output = this->GetOutput();
   if (input == nullptr || image == nullptr)

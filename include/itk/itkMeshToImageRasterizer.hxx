@@ -51,7 +51,7 @@ template <typename TOutputImage>
 auto
 MeshToImageRasterizer<TOutputImage>::GetInput() const -> const ModelType *
 {
-  return dynamic_cast<const ModelType *>(this->ProcessObject::GetInput(0));
+  return ModelType::FromInput(this->ProcessObject::GetInput(0), "rasterizer's input model");
 }
 
 template <typename TOutputImage>

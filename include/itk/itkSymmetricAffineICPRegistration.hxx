@@ -64,7 +64,7 @@ template <typename TImage>
 auto
 SymmetricAffineICPRegistration<TImage>::GetInput() const -> const ModelType *
 {
-  return dynamic_cast<const ModelType *>(this->ProcessObject::GetInput(0));
+  return ModelType::FromInput(this->ProcessObject::GetInput(0), "registration's input model");
 }
 
 template <typename TImage>

@@ -61,7 +61,7 @@ template <typename TImage4D>
 auto
 TemporalMeshTracker<TImage4D>::GetInput() const -> const ModelType *
 {
-  return dynamic_cast<const ModelType *>(this->ProcessObject::GetInput(0));
+  return ModelType::FromInput(this->ProcessObject::GetInput(0), "tracker's input model");
 }
 
 template <typename TImage4D>

@@ -556,7 +556,7 @@ template <typename TImage>
 void
 TensorMassDeformableMeshFilter<TImage>::GenerateData()
 {
-  const ModelType * input = this->GetInput();
+  const ModelType * input = ModelType::FromInput(this->ProcessObject::GetInput(0), "deformable filter's input model");
   if (input == nullptr)
   {
     itkExceptionMacro("no input model");
