@@ -27,13 +27,46 @@ set(DBM_GTESTS
 set(DBM_EXTRA_TESTS "" CACHE STRING "Extra GoogleTest sources to build into the test driver (local experiments)")
 list(APPEND DBM_GTESTS ${DBM_EXTRA_TESTS})
 
-# Tests that read ../shared/data find it through this definition and skip when it is absent.
-get_filename_component(DBM_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+# Tests that read ../shared/data find it through this definition and skip when it is absent. The module's own
+# source directory, not PROJECT_SOURCE_DIR (ITK's, inside ITK's tree); its real path, for a symlinked module.
+get_filename_component(_dbm_default_data "${DeformableBiomechanicalModels_SOURCE_DIR}/../shared/data" REALPATH)
+set(DBM_SHARED_DATA_DIR "${_dbm_default_data}" CACHE PATH "The shared data folder (sunnybrook/); tests skip without it")
+
+# Every public header compiles on its own, twice in one translation unit (include guards). ITK's own header
+# test globs include/*.h and finds none of the module's headers in include/itk.
+function(dbm_add_header_test)
+  file(GLOB _headers CONFIGURE_DEPENDS ${DeformableBiomechanicalModels_SOURCE_DIR}/include/itk/*.h)
+  set(_sources "")
+  foreach(_header ${_headers})
+    get_filename_component(DBM_HEADER ${_header} NAME)
+    get_filename_component(_name ${_header} NAME_WE)
+    set(_source ${CMAKE_CURRENT_BINARY_DIR}/HeaderTest/${_name}HeaderTest.cxx)
+    configure_file(${CMAKE_CURRENT_SOURCE_DIR}/HeaderTest/HeaderTest.cxx.in ${_source} @ONLY)
+    list(APPEND _sources ${_source})
+  endforeach()
+  add_executable(DeformableBiomechanicalModelsHeaderTest ${_sources}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/HeaderTest/HeaderTestMain.cxx)
+  target_link_libraries(DeformableBiomechanicalModelsHeaderTest PRIVATE ${ARGN})
+  add_test(NAME DeformableBiomechanicalModels.HeaderTest COMMAND DeformableBiomechanicalModelsHeaderTest)
+endfunction()
 
 if(NOT DBM_STANDALONE)
   itk_module_test()
   creategoogletestdriver(DeformableBiomechanicalModels "${DeformableBiomechanicalModels-Test_LIBRARIES};VTK::IOXML;VTK::IOLegacy" "${DBM_GTESTS}")
   target_compile_definitions(DeformableBiomechanicalModelsGTestDriver PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}")
+  dbm_add_header_test(${DeformableBiomechanicalModels-Test_LIBRARIES})
+  # An ITK program that finds this ITK build, links the module through ITK_LIBRARIES and reads and writes
+  # .vtu through ITK's MeshFileReader/Writer.
+  if(ITK_BINARY_DIR AND EXISTS "${ITK_BINARY_DIR}/ITKConfig.cmake")
+    set(_dbm_itk_dir ${ITK_BINARY_DIR})
+  else()
+    set(_dbm_itk_dir ${ITK_DIR})
+  endif()
+  add_test(NAME DeformableBiomechanicalModels.ItkConsumer
+    COMMAND ${CMAKE_COMMAND} -DITK_DIR=${_dbm_itk_dir} -DCLIENT_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/itk-consumer
+            -DCLIENT_PROGRAM=ItkConsumer -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/itk-consumer-work
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/RunDownstreamClient.cmake)
+  set_tests_properties(DeformableBiomechanicalModels.ItkConsumer PROPERTIES TIMEOUT 900)
   return()
 endif()
 
@@ -52,10 +85,17 @@ endif()
 gtest_discover_tests(DeformableBiomechanicalModelsGTests DISCOVERY_MODE PRE_TEST
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES TIMEOUT 600)
 
+# Compile-only: instrumenting it would check nothing more.
+if(NOT DBM_ENABLE_SANITIZERS)
+  dbm_add_header_test(DeformableBiomechanicalModels ${ITK_LIBRARIES})
+  target_compile_options(DeformableBiomechanicalModelsHeaderTest PRIVATE ${DBM_WARNING_FLAGS})
+endif()
+
 # A downstream project that find_package()s the installed module and runs a small ITK pipeline with it.
 if(NOT DBM_ENABLE_SANITIZERS)
   add_test(NAME DownstreamClient.FindPackageAndRun
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCLIENT_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+            -DCLIENT_PROGRAM=DownstreamClient
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-work -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/RunDownstreamClient.cmake)
   set_tests_properties(DownstreamClient.FindPackageAndRun PROPERTIES TIMEOUT 900)
 endif()
