@@ -93,7 +93,7 @@ main(int argc, char * argv[])
     if (i + 1 >= argc)
     {
       std::cerr << "option " << option << " needs a value (see --help)\n";
-      return 1;
+      dbm_example::ExitOnBadOption(); // the source (and ITK's thread pool) exists already
     }
     const std::string value = argv[++i];
     if (option == "--output-dir")
@@ -109,7 +109,7 @@ main(int argc, char * argv[])
       else
       {
         std::cerr << "unknown preset '" << value << "' (bffe, blackblood, spect)\n";
-        return 1;
+        dbm_example::ExitOnBadOption(); // the source (and ITK's thread pool) exists already
       }
     }
     else if (option == "--modality")
@@ -133,7 +133,7 @@ main(int argc, char * argv[])
     else
     {
       std::cerr << "unknown option " << option << " (see --help)\n";
-      return 1;
+      dbm_example::ExitOnBadOption(); // the source (and ITK's thread pool) exists already
     }
   }
   // Presets set the modality and frames: apply the overrides after them.
@@ -150,7 +150,7 @@ main(int argc, char * argv[])
     else
     {
       std::cerr << "unknown modality '" << modality << "' (bright, black, spect, labels)\n";
-      return 1;
+      dbm_example::ExitOnBadOption();
     }
   }
   if (frames > 0)
@@ -168,13 +168,13 @@ main(int argc, char * argv[])
     else
     {
       std::cerr << "unknown noise '" << noise << "' (none, gaussian, rician)\n";
-      return 1;
+      dbm_example::ExitOnBadOption();
     }
   }
   if (format != "nii.gz" && format != "nii" && format != "mha")
   {
     std::cerr << "unknown format '" << format << "' (nii.gz, nii, mha)\n";
-    return 1;
+    dbm_example::ExitOnBadOption();
   }
   itk::NiftiImageIOFactory::RegisterOneFactory();
   itk::MetaImageIOFactory::RegisterOneFactory();

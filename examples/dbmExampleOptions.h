@@ -30,6 +30,17 @@
 
 namespace dbm_example
 {
+/** Ends the program after a bad option (status 1) without running static destructors: ITK 5.2's thread pool,
+ * started by the first filter a program creates, can crash when it is destroyed while its threads are still
+ * starting (fixed in later ITK, InsightSoftwareConsortium/ITK#3020), which turned status 1 into a segfault. */
+[[noreturn]] inline void
+ExitOnBadOption()
+{
+  std::cout.flush();
+  std::cerr.flush();
+  std::_Exit(1);
+}
+
 /** Exits with a message unless option argv[i] is followed by n values. */
 inline void
 RequireValues(int argc, char * argv[], int i, int n)
@@ -37,7 +48,7 @@ RequireValues(int argc, char * argv[], int i, int n)
   if (i + n >= argc)
   {
     std::cerr << "option " << argv[i] << " needs " << n << " value(s)\n";
-    std::exit(1);
+    ExitOnBadOption();
   }
 }
 
@@ -52,7 +63,7 @@ ParseNumber(const std::string & option, const char * text, double minimum, doubl
   {
     std::cerr << "option " << option << ": '" << text << "' is not a number in [" << minimum << ", " << maximum
               << "]\n";
-    std::exit(1);
+    ExitOnBadOption();
   }
   return value;
 }
@@ -65,7 +76,7 @@ ParseCount(const std::string & option, const char * text, unsigned int minimum, 
   if (value != std::floor(value))
   {
     std::cerr << "option " << option << ": '" << text << "' is not a whole number\n";
-    std::exit(1);
+    ExitOnBadOption();
   }
   return static_cast<unsigned int>(value);
 }
@@ -93,7 +104,7 @@ ParseBoundaryOption(int argc, char * argv[], int & i, TParameters & endo, TParam
     if (m != "bright" && m != "black" && m != "spect")
     {
       std::cerr << "unknown modality '" << m << "' (bright, black, spect)\n";
-      std::exit(1);
+      ExitOnBadOption();
     }
     endo.GradientSign = m == "bright" ? +1 : -1;
     epi.GradientSign = m == "spect" ? -1 : 0;

@@ -21,6 +21,7 @@
 // Input and output shared by CardiacMotionAnalysis and TrackModel: a 4D study from a cine DICOM folder or a 4D
 // image file, and the files other tools read (volumes.csv, strain_aha.csv, models.pvd), with these names.
 
+#include "dbmExampleOptions.h"
 #include "itkBiomechanicalModelSeriesWriter.h"
 #include "itkCardiacMotionAnalyzer.h"
 #include "itkCineImageSeriesReader.h"
@@ -171,7 +172,7 @@ ParseModality(const std::string & name)
   if (name != "spect")
   {
     std::cerr << "unknown modality '" << name << "' (bright, black, spect)\n";
-    std::exit(1);
+    ExitOnBadOption();
   }
   return AnalyzerType::ModalityType::SPECT;
 }
