@@ -26,6 +26,7 @@ namespace itk
 BiomechanicalModel::CellIdentifier
 BiomechanicalModel::AddTetrahedron(const TetrahedronConnectivity & ids)
 {
+  this->Modified();
   CellAutoPointer cell;
   auto *          tet = new TetrahedronType;
   for (unsigned int k = 0; k < 4; ++k)
@@ -70,6 +71,7 @@ void
 BiomechanicalModel::SetGeometry(const std::vector<PointType> &               points,
                                 const std::vector<TetrahedronConnectivity> & tets)
 {
+  this->Modified();
   auto container = PointsContainer::New();
   container->Reserve(points.size());
   for (SizeValueType i = 0; i < points.size(); ++i)
@@ -160,6 +162,7 @@ BiomechanicalModel::GetCheckedTetrahedra() const
 void
 BiomechanicalModel::InitializeStandardAttributes()
 {
+  this->Modified();
   if (!this->HasCellArray(RegionLabelName))
   {
     this->AddCellArray(RegionLabelName, 1, ValueKind::Integer);
@@ -211,24 +214,28 @@ BiomechanicalModel::SetArray(ArrayMap & map, const ModelDataArray & array, SizeV
 ModelDataArray &
 BiomechanicalModel::AddPointArray(const std::string & name, unsigned int components, ValueKind kind, double fill)
 {
+  this->Modified();
   return AddArray(m_PointArrays, name, components, kind, fill, this->GetNumberOfPoints());
 }
 
 ModelDataArray &
 BiomechanicalModel::AddCellArray(const std::string & name, unsigned int components, ValueKind kind, double fill)
 {
+  this->Modified();
   return AddArray(m_CellArrays, name, components, kind, fill, this->GetNumberOfCells());
 }
 
 void
 BiomechanicalModel::SetPointArray(const ModelDataArray & array)
 {
+  this->Modified();
   SetArray(m_PointArrays, array, this->GetNumberOfPoints(), "vertices");
 }
 
 void
 BiomechanicalModel::SetCellArray(const ModelDataArray & array)
 {
+  this->Modified();
   SetArray(m_CellArrays, array, this->GetNumberOfCells(), "tetrahedra");
 }
 
@@ -262,6 +269,7 @@ FindArray(TMap & map, const std::string & name, const char * association) -> dec
 ModelDataArray &
 BiomechanicalModel::GetPointArray(const std::string & name)
 {
+  this->Modified();
   return FindArray(m_PointArrays, name, "point");
 }
 
@@ -274,6 +282,7 @@ BiomechanicalModel::GetPointArray(const std::string & name) const
 ModelDataArray &
 BiomechanicalModel::GetCellArray(const std::string & name)
 {
+  this->Modified();
   return FindArray(m_CellArrays, name, "cell");
 }
 
@@ -286,12 +295,14 @@ BiomechanicalModel::GetCellArray(const std::string & name) const
 void
 BiomechanicalModel::RemovePointArray(const std::string & name)
 {
+  this->Modified();
   m_PointArrays.erase(name);
 }
 
 void
 BiomechanicalModel::RemoveCellArray(const std::string & name)
 {
+  this->Modified();
   m_CellArrays.erase(name);
 }
 
@@ -325,6 +336,7 @@ BiomechanicalModel::GetRegionLabel(CellIdentifier cell) const
 void
 BiomechanicalModel::SetRegionLabel(CellIdentifier cell, int label)
 {
+  this->Modified();
   if (!this->HasCellArray(RegionLabelName))
   {
     this->AddCellArray(RegionLabelName, 1, ValueKind::Integer);
@@ -351,6 +363,7 @@ BiomechanicalModel::GetFibreDirection(CellIdentifier cell) const
 void
 BiomechanicalModel::SetFibreDirection(CellIdentifier cell, const Vector<double, 3> & direction)
 {
+  this->Modified();
   if (!this->HasCellArray(FibreDirectionName))
   {
     this->AddCellArray(FibreDirectionName, 3, ValueKind::Real);
@@ -371,6 +384,7 @@ BiomechanicalModel::GetMaterialId(CellIdentifier cell) const
 void
 BiomechanicalModel::SetMaterialId(CellIdentifier cell, int id)
 {
+  this->Modified();
   if (!this->HasCellArray(MaterialIdName))
   {
     this->AddCellArray(MaterialIdName, 1, ValueKind::Integer);
@@ -387,6 +401,7 @@ BiomechanicalModel::GetSurfaceTag(PointIdentifier point) const
 void
 BiomechanicalModel::SetSurfaceTag(PointIdentifier point, int flags)
 {
+  this->Modified();
   if (!this->HasPointArray(SurfaceTagName))
   {
     this->AddPointArray(SurfaceTagName, 1, ValueKind::Integer);

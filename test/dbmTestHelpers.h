@@ -20,6 +20,7 @@
 
 // Small fixtures shared by the test files: known meshes and scratch paths.
 
+#include "itkCommand.h"
 #include "itkBiomechanicalModel.h"
 #include "itkTetrahedronGeometry.h"
 
@@ -114,6 +115,33 @@ ScratchPath(const std::string & name)
   itksys::SystemTools::MakeDirectory(dir);
   return dir + "/" + name;
 }
+
+/** Counts how often a process object runs (its StartEvents). */
+class RunCounter
+{
+public:
+  explicit RunCounter(itk::Object * object)
+    : m_Command(itk::CStyleCommand::New())
+  {
+    m_Command->SetClientData(&m_Runs);
+    m_Command->SetCallback(
+      [](itk::Object *, const itk::EventObject &, void * runs) { ++*static_cast<unsigned int *>(runs); });
+    object->AddObserver(itk::StartEvent(), m_Command);
+  }
+  RunCounter(const RunCounter &) = delete; // the command holds the counter's address
+  RunCounter &
+  operator=(const RunCounter &) = delete;
+
+  unsigned int
+  Runs() const
+  {
+    return m_Runs;
+  }
+
+private:
+  unsigned int                m_Runs = 0;
+  itk::CStyleCommand::Pointer m_Command;
+};
 
 /** Text of an exception thrown by f, or "" when none is thrown. */
 template <typename F>

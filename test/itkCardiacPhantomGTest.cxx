@@ -421,3 +421,18 @@ TEST(CardiacPhantomImageSource, BadGridGivesClearErrors)
   source->GetModifiablePhantom()->SetEjectionFraction(-0.1);
   EXPECT_NE(dbm_test::ExceptionText([&] { source->Update(); }).find("ejection fraction -0.1"), std::string::npos);
 }
+
+TEST(CardiacPhantomImageSource, ChangingTheOwnedPhantomRendersAgain)
+{
+  auto source = FrameSourceType::New();
+  source->SetGridPreset(FrameSourceType::GridPresetType::SPECT64);
+  dbm_test::RunCounter runs(source);
+  source->Update();
+  source->Update();
+  EXPECT_EQ(runs.Runs(), 1u);
+  source->GetModifiablePhantom()->SetEjectionFraction(0.4);
+  source->Update();
+  EXPECT_EQ(runs.Runs(), 2u);
+  source->Update();
+  EXPECT_EQ(runs.Runs(), 2u);
+}

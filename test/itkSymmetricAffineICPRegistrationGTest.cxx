@@ -399,3 +399,33 @@ TEST(SymmetricAffineICPRegistration, LeastSquaresShrinksTheModelOnNoisyImages)
     EXPECT_GT(det[1], 0.8);
   }
 }
+
+TEST(SymmetricAffineICPRegistration, ChangingTheSearchOrTheStartTransformRunsItAgain)
+{
+  const auto frame = dbm_registration::Frame(dbm_registration::Modality::SPECT);
+  auto       source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  const auto start = dbm_registration::StartPose(source->GetOutput(), frame->GetModifiablePhantom(), 0.0, 0.0, 1.0);
+  auto       registration = RegistrationType::New();
+  registration->SetInput(source->GetOutput());
+  registration->SetImage(frame->GetOutput());
+  registration->SetInitialTransform(start);
+  registration->SetMaximumIterationsPerStage(3);
+  dbm_registration::Configure(registration->GetModifiableBoundarySearch(), dbm_registration::Modality::SPECT, 24.0);
+  dbm_test::RunCounter runs(registration);
+  registration->Update();
+  registration->Update();
+  EXPECT_EQ(runs.Runs(), 1u);
+  registration->GetModifiableBoundarySearch()->SetProfileStep(0.25);
+  registration->Update();
+  EXPECT_EQ(runs.Runs(), 2u);
+  const auto                                        before = registration->GetOutput()->GetPoint(0);
+  RegistrationType::TransformType::OutputVectorType shift;
+  shift.Fill(2.0);
+  start->Translate(shift);
+  registration->Update();
+  EXPECT_EQ(runs.Runs(), 3u);
+  EXPECT_GT(registration->GetOutput()->GetPoint(0).EuclideanDistanceTo(before), 0.0);
+  registration->Update();
+  EXPECT_EQ(runs.Runs(), 3u);
+}

@@ -541,3 +541,35 @@ TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
             std::string::npos)
     << text;
 }
+
+TEST(TensorMassDeformableMeshFilter, ChangingTheSearchOrEditingTheModelRunsTheFitAgain)
+{
+  // The boundary search is owned by the filter and the model's arrays live in the data object: a change of
+  // either, and nothing else, re-runs the fit, and only the fit.
+  auto source = itk::LeftVentricleModelSource::New();
+  source->SetNumberOfLongitudinalLayers(6);
+  source->SetNumberOfCircumferentialSectors(8);
+  auto filter = FilterType::New();
+  filter->SetInput(source->GetOutput());
+  filter->SetMaximumNumberOfIterations(5);
+  dbm_test::RunCounter sourceRuns(source), fitRuns(filter);
+  source->Update();
+  filter->SetExternalForces(std::vector<Vector3>(source->GetOutput()->GetNumberOfPoints(), Vector3::Zero()));
+  filter->Update();
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 1u);
+  filter->GetModifiableBoundarySearch()->SetProfileStep(0.25);
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 2u);
+  source->GetOutput()->SetRegionLabel(0, 5);
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 3u);
+  EXPECT_EQ(filter->GetOutput()->GetRegionLabel(0), 5);
+  source->GetOutput()->GetCellArray(itk::BiomechanicalModel::RegionLabelName)(1) = 7;
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 4u);
+  EXPECT_EQ(filter->GetOutput()->GetRegionLabel(1), 7);
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 4u);
+  EXPECT_EQ(sourceRuns.Runs(), 1u);
+}

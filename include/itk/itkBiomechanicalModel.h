@@ -105,6 +105,10 @@ enum class SurfaceTagFlag : int
  * Point coordinates are double; the mesh's own PointData/CellData containers are left to users and
  * to ITK's MeshFileReader/Writer, which see one array each.
  *
+ * Every mutator of the model's arrays and geometry, including the non-const GetPointArray/GetCellArray,
+ * calls Modified(), so that a pipeline re-runs the stages downstream of an edited model. (Points moved through
+ * the inherited itk::Mesh interface need a Modified() of their own, as for any itk::Mesh.)
+ *
  * \ingroup DeformableBiomechanicalModels
  */
 class DeformableBiomechanicalModels_EXPORT BiomechanicalModel

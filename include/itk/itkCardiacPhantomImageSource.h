@@ -97,6 +97,11 @@ public:
   itkSetObjectMacro(Phantom, CardiacPhantom);
   itkGetModifiableObjectMacro(Phantom, CardiacPhantom);
 
+  /** The filter's own time and that of the objects it owns or was given (the phantom), so that changing one of
+   * them through its accessor re-runs the filter. */
+  ModifiedTimeType
+  GetMTime() const override;
+
   itkSetEnumMacro(Modality, ModalityType);
   itkGetEnumMacro(Modality, ModalityType);
   itkSetMacro(Size, SizeType3);

@@ -22,6 +22,7 @@
 
 #include "itkImageRegionIteratorWithIndex.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace itk
@@ -301,6 +302,15 @@ CardiacPhantomImageSource<TOutputImage>::DynamicThreadedGenerateData(const Outpu
     }
     it.Set(static_cast<PixelType>(value));
   }
+}
+
+template <typename TOutputImage>
+ModifiedTimeType
+CardiacPhantomImageSource<TOutputImage>::GetMTime() const
+{
+  ModifiedTimeType t = Superclass::GetMTime();
+  t = std::max(t, m_Phantom->GetMTime());
+  return t;
 }
 
 template <typename TOutputImage>

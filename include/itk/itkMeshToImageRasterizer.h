@@ -95,6 +95,11 @@ public:
   /** Take the output grid from this image (kept as a pointer; its geometry is read at each update). */
   void
   SetReferenceImage(const ImageBase<3> * image);
+
+  /** The filter's own time and that of the objects it owns or was given (the reference image), so that changing one of
+   * them through its accessor re-runs the filter. */
+  ModifiedTimeType
+  GetMTime() const override;
   itkGetConstObjectMacro(ReferenceImage, ImageBase<3>);
 
   itkSetMacro(Size, SizeType);

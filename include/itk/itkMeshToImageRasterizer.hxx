@@ -23,6 +23,7 @@
 #include "itkImageScanlineIterator.h"
 #include "itkMultiThreaderBase.h"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -232,6 +233,18 @@ MeshToImageRasterizer<TOutputImage>::DynamicThreadedGenerateData(const OutputReg
       }
     }
   }
+}
+
+template <typename TOutputImage>
+ModifiedTimeType
+MeshToImageRasterizer<TOutputImage>::GetMTime() const
+{
+  ModifiedTimeType t = Superclass::GetMTime();
+  if (m_ReferenceImage)
+  {
+    t = std::max(t, m_ReferenceImage->GetMTime());
+  }
+  return t;
 }
 
 template <typename TOutputImage>

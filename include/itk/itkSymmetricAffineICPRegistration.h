@@ -103,6 +103,11 @@ public:
   /** The boundary search: set its surface parameters for the image's modality. */
   itkGetModifiableObjectMacro(BoundarySearch, SearchType);
 
+  /** The filter's own time and that of the objects it owns or was given (the boundary search, the initial transform),
+   * so that changing one of them through its accessor re-runs the filter. */
+  ModifiedTimeType
+  GetMTime() const override;
+
   itkSetEnumMacro(Criterion, CriterionType);
   itkGetEnumMacro(Criterion, CriterionType);
   /** The last stage run (Rigid: rigid only; Similarity: rigid then similarity; Affine: all three). */

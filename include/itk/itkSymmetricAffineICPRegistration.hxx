@@ -22,6 +22,7 @@
 
 #include "itkTetrahedralMeshTopology.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace itk
@@ -337,6 +338,19 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
   }
   auto transform = SymmetricAffineICPRegistrationDetail::ToTransform(current.A, current.t);
   const_cast<DecoratedTransformType *>(this->GetTransformOutput())->Set(transform);
+}
+
+template <typename TImage>
+ModifiedTimeType
+SymmetricAffineICPRegistration<TImage>::GetMTime() const
+{
+  ModifiedTimeType t = Superclass::GetMTime();
+  t = std::max(t, m_BoundarySearch->GetMTime());
+  if (m_InitialTransform)
+  {
+    t = std::max(t, m_InitialTransform->GetMTime());
+  }
+  return t;
 }
 
 template <typename TImage>

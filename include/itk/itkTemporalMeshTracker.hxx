@@ -102,12 +102,13 @@ template <typename TImage4D>
 ModifiedTimeType
 TemporalMeshTracker<TImage4D>::GetMTime() const
 {
-  // The owned stages and their boundary searches are parameters of this filter.
-  ModifiedTimeType t = Superclass::GetMTime();
-  t = std::max(t, m_Registration->GetMTime());
-  t = std::max(t, m_Registration->GetModifiableBoundarySearch()->GetMTime());
-  t = std::max(t, m_DeformableFilter->GetMTime());
-  t = std::max(t, m_DeformableFilter->GetModifiableBoundarySearch()->GetMTime());
+  // The owned stages (whose times include their boundary searches) and the initial transform are parameters of
+  // this filter.
+  ModifiedTimeType t = std::max({ Superclass::GetMTime(), m_Registration->GetMTime(), m_DeformableFilter->GetMTime() });
+  if (m_InitialTransform)
+  {
+    t = std::max(t, m_InitialTransform->GetMTime());
+  }
   return t;
 }
 

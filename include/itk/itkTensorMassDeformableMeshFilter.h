@@ -110,6 +110,11 @@ public:
   itkGetInputMacro(Image, ImageType);
   itkGetModifiableObjectMacro(BoundarySearch, SearchType);
 
+  /** The filter's own time and that of the objects it owns or was given (the boundary search), so that changing one of
+   * them through its accessor re-runs the filter. */
+  ModifiedTimeType
+  GetMTime() const override;
+
   void
   SetMaterials(const std::vector<Material> & materials)
   {

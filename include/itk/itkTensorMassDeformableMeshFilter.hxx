@@ -586,6 +586,15 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
 }
 
 template <typename TImage>
+ModifiedTimeType
+TensorMassDeformableMeshFilter<TImage>::GetMTime() const
+{
+  ModifiedTimeType t = Superclass::GetMTime();
+  t = std::max(t, m_BoundarySearch->GetMTime());
+  return t;
+}
+
+template <typename TImage>
 void
 TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
