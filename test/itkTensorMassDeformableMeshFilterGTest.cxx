@@ -428,7 +428,7 @@ TEST(TensorMassDeformableMeshFilter, BasePlaneHoldsTheBase)
   EXPECT_NE(text.find("no vertex of the model is tagged Base"), std::string::npos) << text;
 }
 
-TEST(TensorMassDeformableMeshFilter, AnUpToDateFitIsNotRunAgainDownstream)
+TEST(TensorMassDeformableMeshFilter, RunsExactlyWhenItsInputOrItsSearchChanged)
 {
   // source -> fit -> strain (the fit as both the deformed and the reference model): a second Update of the
   // strain after only the strain changed must not run the fit or the source again (their outputs are buffered).
@@ -441,28 +441,38 @@ TEST(TensorMassDeformableMeshFilter, AnUpToDateFitIsNotRunAgainDownstream)
   auto strain = itk::MyocardialStrainFilter::New();
   strain->SetInput(filter->GetOutput());
   strain->SetReference(filter->GetOutput());
-  unsigned int sourceRuns = 0, fitRuns = 0;
-  auto         countSource = itk::CStyleCommand::New();
-  countSource->SetClientData(&sourceRuns);
-  countSource->SetCallback(
-    [](itk::Object *, const itk::EventObject &, void * n) { ++*static_cast<unsigned int *>(n); });
-  auto countFit = itk::CStyleCommand::New();
-  countFit->SetClientData(&fitRuns);
-  countFit->SetCallback([](itk::Object *, const itk::EventObject &, void * n) { ++*static_cast<unsigned int *>(n); });
-  source->AddObserver(itk::StartEvent(), countSource);
-  filter->AddObserver(itk::StartEvent(), countFit);
+  dbm_test::RunCounter sourceRuns(source), fitRuns(filter);
   source->Update();
   filter->SetExternalForces(std::vector<Vector3>(source->GetOutput()->GetNumberOfPoints(), Vector3::Zero()));
   strain->Update();
-  EXPECT_EQ(sourceRuns, 1u);
-  EXPECT_EQ(fitRuns, 1u);
+  EXPECT_EQ(sourceRuns.Runs(), 1u);
+  EXPECT_EQ(fitRuns.Runs(), 1u);
   strain->Modified();
   strain->Update();
-  EXPECT_EQ(sourceRuns, 1u);
-  EXPECT_EQ(fitRuns, 1u);
+  EXPECT_EQ(sourceRuns.Runs(), 1u);
+  EXPECT_EQ(fitRuns.Runs(), 1u);
   // Rest strain is zero: the strain filter read the fit's output, not an empty model.
   EXPECT_NEAR(strain->GetGlobalMeans().Radial, 0.0, 1e-12);
   EXPECT_EQ(strain->GetOutput()->GetNumberOfCells(), source->GetOutput()->GetNumberOfCells());
+
+  // The boundary search is owned by the filter and the model's arrays live in the data object: a change of
+  // either, and nothing else, re-runs the fit, and only the fit.
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 1u);
+  filter->GetModifiableBoundarySearch()->SetProfileStep(0.25);
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 2u);
+  source->GetOutput()->SetRegionLabel(0, 5);
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 3u);
+  EXPECT_EQ(filter->GetOutput()->GetRegionLabel(0), 5);
+  source->GetOutput()->GetCellArray(itk::BiomechanicalModel::RegionLabelName)(1) = 7;
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 4u);
+  EXPECT_EQ(filter->GetOutput()->GetRegionLabel(1), 7);
+  filter->Update();
+  EXPECT_EQ(fitRuns.Runs(), 4u);
+  EXPECT_EQ(sourceRuns.Runs(), 1u);
 }
 
 TEST(TensorMassDeformableMeshFilter, BacktrackingKeepsEveryTetrahedronPositive)
@@ -540,36 +550,4 @@ TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
   EXPECT_NE(text.find("vertex " + std::to_string(model->GetNumberOfPoints() - 1) + " belongs to no tetrahedron"),
             std::string::npos)
     << text;
-}
-
-TEST(TensorMassDeformableMeshFilter, ChangingTheSearchOrEditingTheModelRunsTheFitAgain)
-{
-  // The boundary search is owned by the filter and the model's arrays live in the data object: a change of
-  // either, and nothing else, re-runs the fit, and only the fit.
-  auto source = itk::LeftVentricleModelSource::New();
-  source->SetNumberOfLongitudinalLayers(6);
-  source->SetNumberOfCircumferentialSectors(8);
-  auto filter = FilterType::New();
-  filter->SetInput(source->GetOutput());
-  filter->SetMaximumNumberOfIterations(5);
-  dbm_test::RunCounter sourceRuns(source), fitRuns(filter);
-  source->Update();
-  filter->SetExternalForces(std::vector<Vector3>(source->GetOutput()->GetNumberOfPoints(), Vector3::Zero()));
-  filter->Update();
-  filter->Update();
-  EXPECT_EQ(fitRuns.Runs(), 1u);
-  filter->GetModifiableBoundarySearch()->SetProfileStep(0.25);
-  filter->Update();
-  EXPECT_EQ(fitRuns.Runs(), 2u);
-  source->GetOutput()->SetRegionLabel(0, 5);
-  filter->Update();
-  EXPECT_EQ(fitRuns.Runs(), 3u);
-  EXPECT_EQ(filter->GetOutput()->GetRegionLabel(0), 5);
-  source->GetOutput()->GetCellArray(itk::BiomechanicalModel::RegionLabelName)(1) = 7;
-  filter->Update();
-  EXPECT_EQ(fitRuns.Runs(), 4u);
-  EXPECT_EQ(filter->GetOutput()->GetRegionLabel(1), 7);
-  filter->Update();
-  EXPECT_EQ(fitRuns.Runs(), 4u);
-  EXPECT_EQ(sourceRuns.Runs(), 1u);
 }
