@@ -18,7 +18,10 @@
 #include "itkBiomechanicalModel.h"
 #include "itkTetrahedronGeometry.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 namespace itk
 {
@@ -116,6 +119,7 @@ BiomechanicalModel::CheckTetrahedra() const
 std::vector<BiomechanicalModel::TetrahedronConnectivity>
 BiomechanicalModel::GetCheckedTetrahedra() const
 {
+  this->CheckArrays(); // a stage that checks its input reads the standard arrays too
   const SizeValueType numberOfPoints = this->GetNumberOfPoints();
   for (auto it = this->GetPoints()->Begin(); it != this->GetPoints()->End(); ++it)
   {
@@ -142,6 +146,12 @@ BiomechanicalModel::GetCheckedTetrahedra() const
     const PointType & p2 = this->GetPoints()->ElementAt(tets[c][2]);
     const PointType & p3 = this->GetPoints()->ElementAt(tets[c][3]);
     const double      relative = TetrahedronGeometry::RelativeVolume(p0, p1, p2, p3);
+    if (!std::isfinite(relative))
+    {
+      itkExceptionMacro("tetrahedron " << c << " (vertices " << tets[c][0] << ", " << tets[c][1] << ", " << tets[c][2]
+                                       << ", " << tets[c][3] << ") has no finite shape measure (6V/L^3 = " << relative
+                                       << "): its coordinates are too large or too small for double precision");
+    }
     if (relative < 0.0)
     {
       itkExceptionMacro("tetrahedron " << c << " (vertices " << tets[c][0] << ", " << tets[c][1] << ", " << tets[c][2]
@@ -307,22 +317,63 @@ BiomechanicalModel::RemoveCellArray(const std::string & name)
 }
 
 void
-BiomechanicalModel::CheckArraySizes() const
+BiomechanicalModel::CheckArrays() const
 {
-  for (const auto & a : m_PointArrays)
+  // Integers are stored as doubles: beyond 2^53 they are no longer exact, and the standard ones are read as int.
+  constexpr double exactIntegerLimit = 9007199254740992.0;
+  const struct
   {
-    if (a.second.Values.size() != this->GetNumberOfPoints() * a.second.NumberOfComponents)
-    {
-      itkExceptionMacro("point array '" << a.first << "' has " << a.second.GetNumberOfTuples()
-                                        << " tuples but the model has " << this->GetNumberOfPoints() << " vertices");
-    }
-  }
-  for (const auto & a : m_CellArrays)
+    const char * Name;
+    unsigned int Components;
+    bool         IsInt;
+  } standard[] = { { RegionLabelName, 1, true },
+                   { MaterialIdName, 1, true },
+                   { SurfaceTagName, 1, true },
+                   { FibreDirectionName, 3, false } };
+  for (const auto * map : { &m_PointArrays, &m_CellArrays })
   {
-    if (a.second.Values.size() != this->GetNumberOfCells() * a.second.NumberOfComponents)
+    const bool          isPoint = map == &m_PointArrays;
+    const SizeValueType tuples = isPoint ? this->GetNumberOfPoints() : this->GetNumberOfCells();
+    const char *        kind = isPoint ? "point" : "cell";
+    for (const auto & a : *map)
     {
-      itkExceptionMacro("cell array '" << a.first << "' has " << a.second.GetNumberOfTuples()
-                                       << " tuples but the model has " << this->GetNumberOfCells() << " tetrahedra");
+      const ModelDataArray & array = a.second;
+      if (array.NumberOfComponents == 0 || array.Values.size() != tuples * array.NumberOfComponents)
+      {
+        itkExceptionMacro(<< kind << " array '" << a.first << "' has " << array.Values.size() << " values in "
+                          << array.NumberOfComponents << " components, but the model has " << tuples
+                          << (isPoint ? " vertices" : " tetrahedra"));
+      }
+      const auto * spec =
+        std::find_if(std::begin(standard), std::end(standard), [&a](const auto & s) { return a.first == s.Name; });
+      if (spec != std::end(standard) && array.NumberOfComponents != spec->Components)
+      {
+        itkExceptionMacro(<< kind << " array '" << a.first << "' has " << array.NumberOfComponents
+                          << " components; the standard array has " << spec->Components);
+      }
+      const bool mustBeInt = spec != std::end(standard) && spec->IsInt;
+      for (SizeValueType i = 0; i < array.Values.size(); ++i)
+      {
+        const double v = array.Values[i];
+        const bool   isStandard = spec != std::end(standard);
+        if ((isStandard || array.Kind == ValueKind::Integer) && !std::isfinite(v))
+        {
+          itkExceptionMacro(<< kind << " array '" << a.first << "' holds the non-finite value " << v << " at tuple "
+                            << i / array.NumberOfComponents);
+        }
+        if (array.Kind == ValueKind::Integer && (v != std::floor(v) || std::abs(v) > exactIntegerLimit))
+        {
+          itkExceptionMacro(<< kind << " integer array '" << a.first << "' holds " << v << " at tuple "
+                            << i / array.NumberOfComponents
+                            << ", which is not an integer a double holds exactly (|v| <= 2^53)");
+        }
+        if (mustBeInt &&
+            (v != std::floor(v) || v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()))
+        {
+          itkExceptionMacro(<< kind << " array '" << a.first << "' holds " << v << " at tuple "
+                            << i / array.NumberOfComponents << "; its values are int labels");
+        }
+      }
     }
   }
 }

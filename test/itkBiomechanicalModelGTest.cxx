@@ -246,7 +246,7 @@ TEST(BiomechanicalModel, NamedArraysTravelThroughGraftAndDeepCopy)
   wrong.Values.assign(5, 0.0);
   EXPECT_NE(dbm_test::ExceptionText([&] { cube->SetCellArray(wrong); }).find("6 tetrahedra"), std::string::npos);
   cube->GetCellArray("Strain").Values.pop_back();
-  EXPECT_NE(dbm_test::ExceptionText([&] { cube->CheckArraySizes(); }).find("Strain"), std::string::npos);
+  EXPECT_NE(dbm_test::ExceptionText([&] { cube->CheckArrays(); }).find("Strain"), std::string::npos);
 }
 
 TEST(BiomechanicalModel, NonTetrahedralCellIsRejected)

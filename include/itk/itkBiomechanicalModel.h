@@ -161,7 +161,7 @@ public:
   static const BiomechanicalModel *
   FromInput(const DataObject * input, const std::string & inputName);
 
-  /** CheckTetrahedra() and GetTetrahedra() in one pass over the cells. */
+  /** CheckTetrahedra(), CheckArrays() and GetTetrahedra() in one pass over the cells. */
   std::vector<TetrahedronConnectivity>
   GetCheckedTetrahedra() const;
 
@@ -207,9 +207,12 @@ public:
     return m_CellArrays;
   }
 
-  /** Throws if an array's tuple count differs from the number of points/cells it belongs to. */
+  /** Throws if an array's tuple count differs from the number of points/cells it belongs to, if a standard
+   * array (RegionLabel, MaterialId, SurfaceTag, FibreDirection) has the wrong number of components or
+   * non-finite values, if a standard integer array holds a value that is not an int, or if any integer array
+   * holds a value that a double cannot represent exactly (beyond 2^53). */
   void
-  CheckArraySizes() const;
+  CheckArrays() const;
 
   /** Standard attributes; 0 / the zero vector when the array is absent. */
   int

@@ -251,7 +251,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   const unsigned int N = this->GetNumberOfFrames();
   const unsigned int s = m_StartFrame;
   input->CheckTetrahedra();
-  input->CheckArraySizes();
+  input->CheckArrays();
   m_IterationsPerFrame.assign(N, 0);
   m_FramesAtIterationCap.clear();
   m_FramesNotBlended.clear();
