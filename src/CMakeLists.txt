@@ -9,6 +9,7 @@ set(DeformableBiomechanicalModels_SRCS
   itkModelSliceOverlay.cxx
   itkMyocardialStrainFilter.cxx
   itkCineStudyIndex.cxx
+  itkVTKFileScreening.cxx
   itkVTKUnstructuredGridConversion.cxx
   itkBiomechanicalModelFileReader.cxx
   itkBiomechanicalModelFileWriter.cxx
@@ -19,7 +20,7 @@ set(DeformableBiomechanicalModels_SRCS
 
 if(NOT DBM_STANDALONE)
   itk_module_add_library(DeformableBiomechanicalModels ${DeformableBiomechanicalModels_SRCS})
-  target_link_libraries(DeformableBiomechanicalModels PRIVATE VTK::IOXML VTK::IOLegacy VTK::CommonDataModel)
+  target_link_libraries(DeformableBiomechanicalModels PRIVATE VTK::IOXML VTK::IOCore VTK::IOLegacy VTK::CommonDataModel)
   # ITK 5.2's tree sets CMAKE_CXX_STANDARD 11; the module's headers use C++14 (generic lambdas, aggregates with
   # default member initialisers), so it is required of every target that links the module.
   target_compile_features(DeformableBiomechanicalModels PUBLIC cxx_std_14)
@@ -36,7 +37,7 @@ target_include_directories(DeformableBiomechanicalModels PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${DBM_INSTALL_INCLUDE_DIR}>)
 target_link_libraries(DeformableBiomechanicalModels PUBLIC ${DBM_ITK_LIBRARIES}
-  PRIVATE VTK::IOXML VTK::IOLegacy VTK::CommonDataModel VTK::CommonCore)
+  PRIVATE VTK::IOXML VTK::IOCore VTK::IOLegacy VTK::CommonDataModel VTK::CommonCore)
 target_compile_features(DeformableBiomechanicalModels PUBLIC cxx_std_14)
 target_compile_options(DeformableBiomechanicalModels PRIVATE ${DBM_WARNING_FLAGS})
 set_target_properties(DeformableBiomechanicalModels PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

@@ -16,10 +16,12 @@
  *
  *=========================================================================*/
 #include "itkVTKUnstructuredGridConversion.h"
+#include "itkVTKFileScreening.h"
 
 #include "itksys/SystemTools.hxx"
 
 #include <vtkCellArray.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
@@ -206,37 +208,51 @@ ReadGrid(const std::string & fileName)
   {
     itkGenericExceptionMacro("cannot read '" << fileName << "': no such file");
   }
+  // VTK's readers trust the file's counts; they are checked before VTK sees the file.
+  VTKFileScreening::ScreenFile(fileName, format == FileFormat::XML);
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   {
     OutputCapture capture;
     unsigned long errorCode = 0;
-    if (format == FileFormat::XML)
+    try
     {
-      auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-      reader->SetFileName(fileName.c_str());
-      reader->Update();
-      errorCode = reader->GetErrorCode();
-      grid = reader->GetOutput();
-    }
-    else
-    {
-      auto reader = vtkSmartPointer<vtkUnstructuredGridReader>::New();
-      reader->SetFileName(fileName.c_str());
-      // Without these the legacy reader keeps only the first array of each attribute kind.
-      reader->ReadAllScalarsOn();
-      reader->ReadAllVectorsOn();
-      reader->ReadAllTensorsOn();
-      reader->ReadAllNormalsOn();
-      reader->ReadAllFieldsOn();
-      reader->ReadAllColorScalarsOn();
-      reader->ReadAllTCoordsOn();
-      if (!reader->IsFileUnstructuredGrid())
+      if (format == FileFormat::XML)
       {
-        itkGenericExceptionMacro("'" << fileName << "' is not a legacy VTK unstructured grid file");
+        auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+        reader->SetFileName(fileName.c_str());
+        reader->Update();
+        errorCode = reader->GetErrorCode();
+        grid = reader->GetOutput();
       }
-      reader->Update();
-      errorCode = reader->GetErrorCode();
-      grid = reader->GetOutput();
+      else
+      {
+        auto reader = vtkSmartPointer<vtkUnstructuredGridReader>::New();
+        reader->SetFileName(fileName.c_str());
+        // Without these the legacy reader keeps only the first array of each attribute kind.
+        reader->ReadAllScalarsOn();
+        reader->ReadAllVectorsOn();
+        reader->ReadAllTensorsOn();
+        reader->ReadAllNormalsOn();
+        reader->ReadAllFieldsOn();
+        reader->ReadAllColorScalarsOn();
+        reader->ReadAllTCoordsOn();
+        if (!reader->IsFileUnstructuredGrid())
+        {
+          itkGenericExceptionMacro("'" << fileName << "' is not a legacy VTK unstructured grid file");
+        }
+        reader->Update();
+        errorCode = reader->GetErrorCode();
+        grid = reader->GetOutput();
+      }
+    }
+    catch (const ExceptionObject &)
+    {
+      throw;
+    }
+    catch (const std::exception & e)
+    {
+      // No standard exception may leave a reader: it becomes an ITK one that names the file.
+      itkGenericExceptionMacro("cannot read '" << fileName << "': " << e.what());
     }
     // A warning while reading means the data did not match its declaration (e.g. fewer points than
     // declared): the legacy reader then keeps uninitialised values, so it is a failure here.
@@ -286,6 +302,37 @@ void
 CheckGrid(vtkUnstructuredGrid * grid, const std::string & fileName)
 {
   const vtkIdType numberOfPoints = grid->GetNumberOfPoints();
+  // The cell layout first: every later access to a cell goes through these offsets.
+  vtkCellArray * cells = grid->GetCells();
+  if (cells != nullptr && grid->GetNumberOfCells() > 0)
+  {
+    vtkDataArray * offsets = cells->GetOffsetsArray();
+    const double   connectivitySize = static_cast<double>(cells->GetNumberOfConnectivityIds());
+    double         previous = 0.0;
+    for (vtkIdType c = 0; c <= cells->GetNumberOfCells(); ++c)
+    {
+      const double offset = offsets->GetComponent(c, 0);
+      if ((c == 0 && offset != 0.0) || offset < previous || offset > connectivitySize)
+      {
+        itkGenericExceptionMacro("'" << fileName << "': the offset of cell " << c << " is " << offset
+                                     << " (offsets must start at 0, never decrease and end at the " << connectivitySize
+                                     << " connectivity entries)");
+      }
+      previous = offset;
+    }
+    if (previous != connectivitySize)
+    {
+      itkGenericExceptionMacro("'" << fileName << "': the cells use " << previous << " of the " << connectivitySize
+                                   << " connectivity entries");
+    }
+    if (grid->GetCellTypesArray() == nullptr ||
+        grid->GetCellTypesArray()->GetNumberOfTuples() != cells->GetNumberOfCells())
+    {
+      itkGenericExceptionMacro("'" << fileName << "': " << cells->GetNumberOfCells() << " cells but "
+                                   << (grid->GetCellTypesArray() ? grid->GetCellTypesArray()->GetNumberOfTuples() : 0)
+                                   << " cell types");
+    }
+  }
   for (vtkIdType i = 0; i < numberOfPoints; ++i)
   {
     double p[3];
@@ -389,7 +436,7 @@ FromVTKArray(vtkDataArray * array)
 vtkSmartPointer<vtkUnstructuredGrid>
 ModelToGrid(const BiomechanicalModel * model)
 {
-  model->CheckArraySizes();
+  model->CheckArrays();
   const std::vector<BiomechanicalModel::PointType> positions = [model]() {
     std::vector<BiomechanicalModel::PointType> p(model->GetNumberOfPoints());
     for (auto it = model->GetPoints()->Begin(); it != model->GetPoints()->End(); ++it)
@@ -456,6 +503,11 @@ GridToModel(vtkUnstructuredGrid * grid, BiomechanicalModel * model, const std::s
             << "); a biomechanical model holds linear tetrahedra (VTK type " << VTK_TETRA << ") only");
     }
     grid->GetCellPoints(c, ids);
+    if (ids->GetNumberOfIds() != 4)
+    {
+      itkGenericExceptionMacro("'" << fileName << "': cell " << c << " is a tetrahedron with " << ids->GetNumberOfIds()
+                                   << " point ids; a linear tetrahedron has 4");
+    }
     for (unsigned int k = 0; k < 4; ++k)
     {
       tets[c][k] = static_cast<IdentifierType>(ids->GetId(k));
@@ -486,6 +538,7 @@ GridToModel(vtkUnstructuredGrid * grid, BiomechanicalModel * model, const std::s
   try
   {
     model->CheckTetrahedra();
+    model->CheckArrays();
   }
   catch (const ExceptionObject & e)
   {

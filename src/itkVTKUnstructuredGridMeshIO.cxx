@@ -28,7 +28,10 @@
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <type_traits>
 
 namespace itk
@@ -214,9 +217,29 @@ CopyArrayToBuffer(vtkDataArray * array, void * buffer)
 {
   T *             out = static_cast<T *>(buffer);
   const vtkIdType n = array->GetNumberOfTuples() * array->GetNumberOfComponents();
+  const int       type = array->GetDataType();
+  const bool      isReal = type == VTK_FLOAT || type == VTK_DOUBLE;
+  const bool      isSigned = vtkDataArray::GetDataTypeMin(type) < 0.0;
+  // The same representation: copied bit for bit (a 64-bit integer does not survive a trip through double).
+  if (array->GetDataTypeSize() == static_cast<int>(sizeof(T)) && isReal == std::is_floating_point<T>::value &&
+      isSigned == std::is_signed<T>::value && array->HasStandardMemoryLayout())
+  {
+    std::copy_n(static_cast<const T *>(array->GetVoidPointer(0)), n, out);
+    return;
+  }
   for (vtkIdType i = 0; i < n; ++i)
   {
-    out[i] = static_cast<T>(array->GetVariantValue(i).ToDouble());
+    const double v =
+      array->GetComponent(i / array->GetNumberOfComponents(), static_cast<int>(i % array->GetNumberOfComponents()));
+    if (!std::is_floating_point<T>::value &&
+        !(std::isfinite(v) && v == std::floor(v) && v >= static_cast<double>(std::numeric_limits<T>::lowest()) &&
+          v < std::ldexp(1.0, std::numeric_limits<T>::digits)))
+    {
+      itkGenericExceptionMacro("VTKUnstructuredGridMeshIO: array '" << (array->GetName() ? array->GetName() : "")
+                                                                    << "' holds " << v << " at value " << i
+                                                                    << ", which its integer pixel type cannot hold");
+    }
+    out[i] = static_cast<T>(v);
   }
 }
 

@@ -53,7 +53,8 @@ endfunction()
 if(NOT DBM_STANDALONE)
   itk_module_test()
   creategoogletestdriver(DeformableBiomechanicalModels "${DeformableBiomechanicalModels-Test_LIBRARIES};VTK::IOXML;VTK::IOLegacy" "${DBM_GTESTS}")
-  target_compile_definitions(DeformableBiomechanicalModelsGTestDriver PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}")
+  target_compile_definitions(DeformableBiomechanicalModelsGTestDriver PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}"
+                             DBM_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
   dbm_add_header_test(${DeformableBiomechanicalModels-Test_LIBRARIES})
   # An ITK program that finds this ITK build, links the module through ITK_LIBRARIES and reads and writes
   # .vtu through ITK's MeshFileReader/Writer.
@@ -76,7 +77,8 @@ add_executable(DeformableBiomechanicalModelsGTests ${DBM_GTESTS})
 target_link_libraries(DeformableBiomechanicalModelsGTests PRIVATE DeformableBiomechanicalModels ${ITK_LIBRARIES}
   VTK::IOXML VTK::IOLegacy VTK::CommonDataModel GTest::gtest GTest::gtest_main)
 target_compile_options(DeformableBiomechanicalModelsGTests PRIVATE ${DBM_WARNING_FLAGS})
-target_compile_definitions(DeformableBiomechanicalModelsGTests PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}")
+target_compile_definitions(DeformableBiomechanicalModelsGTests PRIVATE DBM_SHARED_DATA_DIR="${DBM_SHARED_DATA_DIR}"
+                           DBM_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
 # Under the sanitizers the longest accuracy runs (minutes each, several times slower instrumented) are skipped;
 # the same code paths run in the instrumented phantom tracking test.
 if(DBM_ENABLE_SANITIZERS)

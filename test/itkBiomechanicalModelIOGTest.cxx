@@ -24,6 +24,7 @@
 #include "itkTetrahedralMeshTopology.h"
 #include "itkVTKUnstructuredGridMeshIO.h"
 #include "itkVTKUnstructuredGridMeshIOFactory.h"
+#include "itksys/Directory.hxx"
 
 #include <gtest/gtest.h>
 
@@ -35,6 +36,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -223,7 +225,7 @@ TEST(BiomechanicalModelFileReader, BadFilesGiveClearErrors)
   WriteText(shortPoints,
             LegacyGrid("POINTS 4 double\n0 0 0 1 0 0 0 1 0\n", "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n"));
   text = ExceptionText([&] { ReadModel(shortPoints); });
-  EXPECT_NE(text.find("cannot read"), std::string::npos) << text;
+  EXPECT_NE(text.find("POINTS value 9 is 'CELLS', not a number"), std::string::npos) << text;
 
   // A triangle where tetrahedra are expected.
   const std::string triangle = dbm_test::ScratchPath("triangle.vtk");
@@ -237,10 +239,14 @@ TEST(BiomechanicalModelFileReader, BadFilesGiveClearErrors)
   std::ifstream     in(full.c_str(), std::ios::binary);
   std::string       bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string truncated = dbm_test::ScratchPath("truncated.vtu");
-  WriteText(truncated, bytes.substr(0, bytes.size() / 2));
+  WriteText(truncated, bytes.substr(0, bytes.size() / 2)); // inside the XML
   text = ExceptionText([&] { ReadModel(truncated); });
-  EXPECT_NE(text.find("cannot read"), std::string::npos) << text;
+  EXPECT_NE(text.find("the file ends inside"), std::string::npos) << text;
   EXPECT_NE(text.find("truncated.vtu"), std::string::npos) << text;
+  WriteText(truncated, bytes.substr(0, bytes.size() - 40)); // inside the appended data
+  text = ExceptionText([&] { ReadModel(truncated); });
+  EXPECT_NE(text.find("truncated.vtu"), std::string::npos) << text;
+  EXPECT_NE(text.find("end"), std::string::npos) << text;
 
   // A truncated legacy file (cells cut off).
   const std::string truncatedLegacy = dbm_test::ScratchPath("truncated.vtk");
@@ -250,6 +256,92 @@ TEST(BiomechanicalModelFileReader, BadFilesGiveClearErrors)
 
   text = ExceptionText([&] { ReadModel(dbm_test::ScratchPath("does-not-exist.vtu")); });
   EXPECT_NE(text.find("no such file"), std::string::npos) << text;
+}
+
+// test/fuzz/corpus: the seeds of the fuzzers (good-*: one 2-tetrahedron model in every format VTK writes),
+// the reproducers of the defects a hostile review found (bad-*: before the file screening, VTK crashed,
+// allocated 96 GB or returned a corrupt model on them) and what the fuzzers found (crash-*). Under the
+// sanitizer build this is also the memory check of every one of them.
+TEST(BiomechanicalModelFileReader, FuzzCorpusGoodFilesReadBadFilesFailClearly)
+{
+  // The expected message, and whether ITK's MeshIO refuses the file too: the file-structure errors are found
+  // before VTK reads the file; the model's own rules (4 ids per tetrahedron, finite shape, the standard arrays)
+  // do not apply to a plain itk::Mesh, which may hold any cell and any 64-bit integer exactly.
+  struct Expected
+  {
+    const char * Text;
+    bool         MeshIORefuses;
+  };
+  const std::map<std::string, Expected> expected = {
+    { "bad-cells-size-too-small.vtk", { "CELLS declares 3 cells in 10 values", true } },
+    { "bad-cell-count-400.vtk", { "cell 0 declares 400 points", true } },
+    { "bad-cell-count-100000.vtk", { "CELLS declares 100001 values", true } },
+    { "bad-offsets-decreasing.vtk", { "OFFSETS goes from 4 to 2", true } },
+    { "bad-offsets-not-from-0.vtk", { "OFFSETS starts at 2", true } },
+    { "bad-tetra-with-3-ids.vtk", { "tetrahedron with 3 point ids", false } },
+    { "bad-tetra-with-5-ids.vtk", { "tetrahedron with 5 point ids", false } },
+    { "bad-scaled-1e150.vtk", { "no finite shape measure", false } },
+    { "bad-scaled-1e-120.vtk", { "no finite shape measure", false } },
+    { "bad-fibre-one-component.vtk", { "'FibreDirection' has 1 components", false } },
+    { "bad-uint64-max.vtk", { "'Big' holds 1.84467e+19", false } },
+    { "bad-material-1e300.vtk", { "'MaterialId' holds 1e+300", false } },
+    { "bad-material-nan.vtu", { "'MaterialId' holds the non-finite value nan", false } },
+    { "bad-two-region-labels.vtk", { "two arrays named 'RegionLabel'", true } },
+    { "bad-two-region-labels.vtu", { "two arrays named 'RegionLabel'", true } },
+    { "bad-number-of-cells-negative.vtu", { "NumberOfCells=\"-5\"", true } },
+    { "bad-4e9-points.vtu", { "declares 4000000000 points", true } },
+    { "bad-components-negative.vtu", { "NumberOfComponents=\"-3\"", true } },
+  };
+  itk::VTKUnstructuredGridMeshIOFactory::RegisterOneFactory();
+  itksys::Directory directory;
+  ASSERT_TRUE(directory.Load(DBM_FUZZ_CORPUS_DIR)) << DBM_FUZZ_CORPUS_DIR;
+  unsigned int good = 0;
+  unsigned int bad = 0;
+  for (unsigned long i = 0; i < directory.GetNumberOfFiles(); ++i)
+  {
+    const std::string name = directory.GetFile(i);
+    if (name == "." || name == "..")
+    {
+      continue;
+    }
+    SCOPED_TRACE(name);
+    const std::string path = std::string(DBM_FUZZ_CORPUS_DIR) + "/" + name;
+    auto              meshReader = itk::MeshFileReader<itk::Mesh<double, 3>>::New();
+    meshReader->SetFileName(path);
+    if (name.compare(0, 5, "good-") == 0)
+    {
+      ++good;
+      ModelType::Pointer model;
+      EXPECT_NO_THROW(model = ReadModel(path));
+      ASSERT_NE(model, nullptr);
+      ASSERT_EQ(model->GetNumberOfPoints(), 5u);
+      ASSERT_EQ(model->GetNumberOfCells(), 2u);
+      EXPECT_NEAR(model->GetPoint(4)[1], 1.25, 1e-7); // float32 points hold 1.25 exactly; 1e-7 for the others
+      EXPECT_EQ(model->GetRegionLabel(1), 7);
+      EXPECT_EQ(model->GetSurfaceTag(3), 8);
+      EXPECT_NEAR(model->GetFibreDirection(1)[2], 0.8, 1e-15);
+      EXPECT_NO_THROW(meshReader->Update());
+      EXPECT_EQ(meshReader->GetOutput()->GetNumberOfCells(), 2u);
+      continue;
+    }
+    const std::string modelText = ExceptionText([&] { ReadModel(path); });
+    const std::string meshText = ExceptionText([&] { meshReader->Update(); });
+    if (name.compare(0, 6, "crash-") == 0)
+    {
+      continue; // found by a fuzzer: reading it must not crash; either answer is fine
+    }
+    ++bad;
+    const auto it = expected.find(name);
+    ASSERT_NE(it, expected.end()) << "a bad-* file without its expected message in this test";
+    EXPECT_NE(modelText.find(name), std::string::npos) << modelText;
+    EXPECT_NE(modelText.find(it->second.Text), std::string::npos) << modelText;
+    if (it->second.MeshIORefuses)
+    {
+      EXPECT_NE(meshText.find(it->second.Text), std::string::npos) << meshText;
+    }
+  }
+  EXPECT_EQ(good, 14u);
+  EXPECT_EQ(bad, expected.size());
 }
 
 TEST(BiomechanicalModelSeriesWriter, WritesACollectionOfFrames)
