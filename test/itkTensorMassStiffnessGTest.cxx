@@ -285,3 +285,35 @@ TEST(TensorMassStiffness, LameThickWalledSphereUnderInternalPressure)
     previous = error;
   }
 }
+
+// An isotropic material is stable exactly when mu > 0 and the bulk modulus lambda + 2 mu / 3 > 0; the check
+// computes the elasticity's eigenvalues from the stress law, so this analytic boundary tests it.
+TEST(TensorMassStiffness, InvalidMaterialsAreRefusedWithTheirValues)
+{
+  using dbm_test::ExceptionText;
+  EXPECT_NE(ExceptionText([] { K::Material::Isotropic(-1.0, 0.3); }).find("Young's modulus -1"), std::string::npos);
+  EXPECT_NE(ExceptionText([] { K::Material::Isotropic(0.0, 0.3); }).find("Young's modulus 0"), std::string::npos);
+  EXPECT_NE(ExceptionText([] { K::Material::Isotropic(1.0, 0.5); }).find("Poisson's ratio 0.5"), std::string::npos);
+  EXPECT_NE(ExceptionText([] { K::Material::Isotropic(1.0, -1.0); }).find("Poisson's ratio -1"), std::string::npos);
+  EXPECT_NO_THROW(K::CheckMaterial(K::Material::Isotropic(3.0, 0.45), 0));
+  EXPECT_NO_THROW(K::CheckMaterial(K::Material::Isotropic(3.0, -0.9), 0));
+
+  K::Material m;
+  m.MuTransverse = m.MuLongitudinal = 0.3;
+  m.Lambda = -2.0 * 0.3 / 3.0 + 0.01;
+  EXPECT_NO_THROW(K::CheckMaterial(m, 7));
+  m.Lambda = -2.0 * 0.3 / 3.0 - 0.01;
+  const std::string text = ExceptionText([&] { K::CheckMaterial(m, 7); });
+  EXPECT_NE(text.find("tetrahedron 7"), std::string::npos) << text;
+  EXPECT_NE(text.find("not positive definite"), std::string::npos) << text;
+
+  K::Material fibre = K::Material::Isotropic(1.0, 0.3);
+  fibre.MuLongitudinal = -0.1; // shear along the fibre with negative stiffness
+  EXPECT_NE(ExceptionText([&] { K::CheckMaterial(fibre, 2); }).find("not positive definite"), std::string::npos);
+  fibre.MuLongitudinal = 0.5 * fibre.MuTransverse;
+  EXPECT_NO_THROW(K::CheckMaterial(fibre, 2));
+  fibre.Scale = 0.0;
+  EXPECT_NE(ExceptionText([&] { K::CheckMaterial(fibre, 2); }).find("scale 0"), std::string::npos);
+  fibre.Scale = std::nan("");
+  EXPECT_NE(ExceptionText([&] { K::CheckMaterial(fibre, 2); }).find("non-finite"), std::string::npos);
+}

@@ -26,6 +26,9 @@
 #include ITK_EIGEN(IterativeLinearSolvers)
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace itk
@@ -69,12 +72,68 @@ public:
     static Material
     Isotropic(double youngModulus, double poissonRatio)
     {
+      if (!(youngModulus > 0.0) || !std::isfinite(youngModulus))
+      {
+        itkGenericExceptionMacro("invalid material: Young's modulus " << youngModulus << " (it must be positive)");
+      }
+      if (!(poissonRatio > -1.0 && poissonRatio < 0.5))
+      {
+        itkGenericExceptionMacro("invalid material: Poisson's ratio " << poissonRatio << " (it must be in (-1, 0.5))");
+      }
       Material m;
       m.Lambda = youngModulus * poissonRatio / ((1.0 + poissonRatio) * (1.0 - 2.0 * poissonRatio));
       m.MuTransverse = m.MuLongitudinal = youngModulus / (2.0 * (1.0 + poissonRatio));
       return m;
     }
   };
+
+  /** Throws unless the material's elastic energy is positive for every strain (its 6x6 elasticity matrix, for
+   * a fibre along z, positive definite) and every constant finite: a zero, negative or indefinite material
+   * makes the explicit scheme diverge, which would otherwise be reported as a divergence. */
+  static void
+  CheckMaterial(const Material & m, SizeValueType cell)
+  {
+    const double constants[] = { m.Lambda, m.MuTransverse, m.MuLongitudinal, m.Alpha, m.Beta, m.Scale };
+    for (const double c : constants)
+    {
+      if (!std::isfinite(c))
+      {
+        itkGenericExceptionMacro("invalid material of tetrahedron " << cell << ": a non-finite constant (lambda "
+                                                                    << m.Lambda << ", muT " << m.MuTransverse
+                                                                    << ", muL " << m.MuLongitudinal << ")");
+      }
+    }
+    std::array<Matrix3, 6> basis;
+    for (unsigned int k = 0; k < 6; ++k)
+    {
+      basis[k] = Matrix3::Zero();
+    }
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      basis[d](d, d) = 1.0;
+    }
+    const unsigned int pairs[3][2] = { { 0, 1 }, { 0, 2 }, { 1, 2 } };
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      basis[3 + k](pairs[k][0], pairs[k][1]) = basis[3 + k](pairs[k][1], pairs[k][0]) = std::sqrt(0.5);
+    }
+    Eigen::Matrix<double, 6, 6> C;
+    for (unsigned int i = 0; i < 6; ++i)
+    {
+      for (unsigned int j = 0; j < 6; ++j)
+      {
+        C(i, j) = basis[i].cwiseProduct(Stress(m, Vector3::UnitZ(), basis[j])).sum();
+      }
+    }
+    const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(C).eigenvalues()(0);
+    if (!(smallest > 0.0))
+    {
+      itkGenericExceptionMacro("invalid material of tetrahedron "
+                               << cell << ": its elasticity is not positive definite (smallest eigenvalue " << smallest
+                               << "; lambda " << m.Lambda << ", muT " << m.MuTransverse << ", muL " << m.MuLongitudinal
+                               << ", alpha " << m.Alpha << ", beta " << m.Beta << ", scale " << m.Scale << ")");
+    }
+  }
 
   /** The stress of the constitutive law for a small strain e (symmetric) and unit fibre a (zero: isotropic):
    * sigma = Scale [lambda tr(e) I + 2 muT e + alpha ((a.e a) I + tr(e) A) + 2 (muL - muT) (A e + e A)
@@ -125,6 +184,12 @@ public:
     out.Edge.assign(edges.size(), Matrix3::Zero());
     for (SizeValueType c = 0; c < tets.size(); ++c)
     {
+      // Materials come in runs (per region): each distinct one is checked once.
+      const Material & m = materials[c];
+      if (c == 0 || std::memcmp(&m, &materials[c - 1], sizeof(Material)) != 0)
+      {
+        CheckMaterial(m, c);
+      }
       std::array<Vector<double, 3>, 4> gi;
       const double                     volume = TetrahedronGeometry::BarycentricGradients(
         rest[tets[c][0]], rest[tets[c][1]], rest[tets[c][2]], rest[tets[c][3]], gi);
