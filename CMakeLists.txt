@@ -14,11 +14,22 @@ endif()
 option(DBM_ENABLE_SANITIZERS "Build the module, tests and examples with AddressSanitizer and UBSan" OFF)
 option(DBM_BUILD_BENCHMARKS "Build the Google Benchmark programs bench_<stage>" ON)
 option(DBM_BUILD_EXAMPLES "Build the example programs" ON)
+option(DBM_BUILD_FUZZERS "Build the libFuzzer targets for the model readers (Clang; scripts/run-fuzzers.sh)" OFF)
 option(DBM_FORCE_STANDALONE "Build with plain CMake targets even if ITKModuleExternal.cmake is available" OFF)
 
+# float-cast-overflow is not part of "undefined": a double outside an int's range cast to int is caught too.
 if(DBM_ENABLE_SANITIZERS)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(DBM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DBM_BUILD_FUZZERS needs Clang's libFuzzer; configure with CXX=clang++ (compiler: ${CMAKE_CXX_COMPILER_ID})")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all
+                      -include ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/dbmClangITKCompilerDetection.h)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # VTK is not an ITK module: find it before either ITK path (it is used by src/ only, for file IO).
@@ -117,6 +128,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_subdirectory(src)
+if(DBM_BUILD_FUZZERS)
+  add_subdirectory(test/fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

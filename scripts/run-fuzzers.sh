@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of the model readers with Clang (ASan + UBSan) and runs each for
+# FUZZ_SECONDS (default 60), starting from test/fuzz/corpus. A crash, sanitizer report, leak, timeout or
+# out-of-memory stops the run with a non-zero status; the input is saved as BUILD_DIR/<target>-crash-*
+# (copy it into test/fuzz/corpus as crash-<what>.vtk/.vtu, where the test suite reads it in every build).
+# Usage: scripts/run-fuzzers.sh [BUILD_DIR]   (default build-fuzz)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir=${1:-build-fuzz}
+seconds=${FUZZ_SECONDS:-60}
+if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev >/dev/null
+fi
+CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDBM_BUILD_FUZZERS=ON \
+  -DBUILD_TESTING=OFF -DDBM_BUILD_EXAMPLES=OFF -DDBM_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build "$build_dir" -j"${JOBS:-2}" --target fuzz_BiomechanicalModelFileReader fuzz_VTKUnstructuredGridMeshIO
+for target in fuzz_BiomechanicalModelFileReader fuzz_VTKUnstructuredGridMeshIO; do
+  corpus="$build_dir/corpus-$target"
+  mkdir -p "$corpus"
+  cp test/fuzz/corpus/* "$corpus/"
+  echo "run-fuzzers: $target for $seconds s"
+  log="$build_dir/$target.log"
+  status=0
+  # -detect_leaks=0: VTK 9.1's XML reader leaks its cell-types array (about 400 bytes) whenever it fails inside
+  # that array (vtkXMLUnstructuredGridReader.cxx:287, e.g. a malformed InformationKey), which screening cannot
+  # rule out short of re-implementing VTK's XML reader. The module's own leaks are checked by the sanitizer
+  # test suite, which reads every file of test/fuzz/corpus with LeakSanitizer on.
+  ASAN_OPTIONS=detect_leaks=0 "$build_dir/test/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+    -detect_leaks=0 \
+    -dict=test/fuzz/vtk.dict -artifact_prefix="$build_dir/$target-" -print_final_stats=1 "$corpus" >"$log" 2>&1 ||
+    status=$?
+  grep -v -E "^#[0-9]+[[:space:]]+(NEW|REDUCE|pulse)" "$log" | tail -n 60
+  if [ "$status" -ne 0 ]; then
+    echo "run-fuzzers: $target found a defect (status $status; input in $build_dir/$target-*)"
+    exit 1
+  fi
+done
+echo "run-fuzzers: no defect found"
