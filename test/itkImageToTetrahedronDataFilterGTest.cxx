@@ -16,7 +16,9 @@
  *
  *=========================================================================*/
 #include "dbmTestHelpers.h"
+#include "itkBoundaryPointSearch.h"
 #include "itkImageToTetrahedronDataFilter.h"
+#include "itkModelImageOverlap.h"
 #include "itkLeftVentricleModelSource.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
@@ -367,4 +369,67 @@ TEST(ImageToTetrahedronDataFilter, BadInputGivesClearErrors)
   filter->SetImage(image);
   filter->SetInput(ModelType::New());
   EXPECT_NE(dbm_test::ExceptionText([&] { filter->Update(); }).find("no cells"), std::string::npos);
+}
+
+// The overlap bound is exact: a voxel counts from its centre minus half a spacing, so an image whose first
+// centre is half a voxel plus 0.01 mm beyond the model's largest x misses it, and minus 0.01 mm meets it.
+TEST(ModelImageOverlap, AModelOutsideTheImageOrAnAllNaNImageIsAnError)
+{
+  using ImageType = itk::Image<float, 3>;
+  auto   model = GenericModel();
+  double maxX = -1e300;
+  for (auto it = model->GetPoints()->Begin(); it != model->GetPoints()->End(); ++it)
+  {
+    maxX = std::max(maxX, it.Value()[0]);
+  }
+  auto image = Fill<ImageType>(5.0, [](const ImageType::PointType &) { return 100.0f; });
+  EXPECT_NO_THROW(itk::ModelImageOverlap::Check(model.GetPointer(), image.GetPointer(), "test"));
+  auto origin = image->GetOrigin();
+  origin[0] = maxX + 2.5 - 0.01;
+  image->SetOrigin(origin);
+  EXPECT_NO_THROW(itk::ModelImageOverlap::Check(model.GetPointer(), image.GetPointer(), "test"));
+  origin[0] = maxX + 2.5 + 0.01;
+  image->SetOrigin(origin);
+  const std::string text =
+    dbm_test::ExceptionText([&] { itk::ModelImageOverlap::Check(model.GetPointer(), image.GetPointer(), "test"); });
+  EXPECT_NE(text.find("test: the model"), std::string::npos) << text;
+  EXPECT_NE(text.find("lies entirely outside the image"), std::string::npos) << text;
+
+  // The stages that read the image at the model refuse it: the sampler and the boundary search.
+  using FilterType = itk::ImageToTetrahedronDataFilter<ImageType>;
+  auto filter = FilterType::New();
+  filter->SetInput(model);
+  filter->SetImage(image);
+  EXPECT_NE(dbm_test::ExceptionText([&] { filter->Update(); }).find("lies entirely outside"), std::string::npos);
+  auto search = itk::BoundaryPointSearch<ImageType>::New();
+  search->SetImage(image);
+  const itk::TetrahedralMeshTopology topology(model->GetTetrahedra(), model->GetNumberOfPoints());
+  search->SetModel(model, topology);
+  std::vector<itk::BoundaryPointSearch<ImageType>::PointType>  positions(model->GetNumberOfPoints());
+  std::vector<itk::BoundaryPointSearch<ImageType>::VectorType> normals(model->GetNumberOfPoints());
+  for (unsigned int v = 0; v < positions.size(); ++v)
+  {
+    positions[v] = model->GetPoint(v);
+    normals[v].Fill(0.0);
+    normals[v][0] = 1.0;
+  }
+  EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(positions, normals); }).find("lies entirely outside"),
+            std::string::npos);
+  // Moved into the image (as an initial transform does), the same model searches.
+  for (auto & p : positions)
+  {
+    p[0] += 5.0;
+  }
+  EXPECT_NO_THROW(search->Search(positions, normals));
+
+  // An image of NaN only; one finite pixel is enough to search.
+  auto nan = Fill<ImageType>(5.0, [](const ImageType::PointType &) { return std::nanf(""); });
+  EXPECT_NE(dbm_test::ExceptionText([&] { search->SetImage(nan); }).find("no finite value (all 10648 pixels"),
+            std::string::npos);
+  filter->SetImage(nan);
+  EXPECT_NE(dbm_test::ExceptionText([&] { filter->Update(); }).find("no finite value"), std::string::npos);
+  ImageType::IndexType corner;
+  corner.Fill(0);
+  nan->SetPixel(corner, 1.0f);
+  EXPECT_NO_THROW(search->SetImage(nan));
 }

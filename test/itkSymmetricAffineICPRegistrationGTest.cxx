@@ -146,17 +146,25 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
       found += matches[s].Found && faceCentre(search->GetSurfaceVertices()[s]);
     EXPECT_EQ(found, 0u) << "variant " << variant;
   }
-  // Profiles that leave the image: a small image around one face only; no crash, nothing found elsewhere.
+  // Profiles that leave the image: a small (blank) image over one corner of the cube only; no crash, nothing
+  // found. An image beside the cube that it does not reach at all is an error, not an empty search.
   search->SetRegionParameters(0, SearchType::RegionParameters{ 1.0, 1.0 });
   search->SetSurfaceParameters(Surface::Epicardium, p);
   auto small = ImageType::New();
-  small->SetRegions(itk::Size<3>{ { 10, 10, 10 } });
+  small->SetRegions(itk::Size<3>{ { 16, 16, 16 } }); // centres -29.5 .. -14.5: the corner at -15
   small->SetOrigin(origin);
   small->Allocate(true);
   search->SetImage(small);
   matches = search->Search(positions, normals);
   for (const auto & m : matches)
     EXPECT_FALSE(m.Found);
+  auto beside = ImageType::New();
+  beside->SetRegions(itk::Size<3>{ { 14, 14, 14 } }); // voxels end at -16 mm, 1 mm short of the corner
+  beside->SetOrigin(origin);
+  beside->Allocate(true);
+  search->SetImage(beside);
+  EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(positions, normals); }).find("lies entirely outside"),
+            std::string::npos);
 }
 
 TEST(BoundaryPointSearch, LocatesEdgesBetweenSamplesAndIgnoresNoise)

@@ -522,9 +522,14 @@ TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
   auto       filter = FilterType::New();
   filter->SetInput(l.source->GetOutput());
   filter->SetExternalForces(l.pressure);
-  for (const auto & bad : { FilterType::Material::Isotropic(-1.0, 0.3),
-                            FilterType::Material::Isotropic(1.0, 0.5),
-                            FilterType::Material::Isotropic(1.0, -1.5) })
+  // E <= 0 or nu outside (-1, 0.5) cannot even be made; constants set by hand are checked by the filter.
+  EXPECT_NE(dbm_test::ExceptionText([] { FilterType::Material::Isotropic(1.0, -1.5); }).find("Poisson's ratio -1.5"),
+            std::string::npos);
+  auto negativeBulk = FilterType::Material::Isotropic(1.0, 0.3);
+  negativeBulk.Lambda = -2.0 * negativeBulk.MuTransverse; // lambda + 2 mu / 3 < 0
+  auto negativeShear = FilterType::Material::Isotropic(1.0, 0.3);
+  negativeShear.MuTransverse = negativeShear.MuLongitudinal = -0.1;
+  for (const auto & bad : { negativeBulk, negativeShear })
   {
     filter->SetMaterials({ bad });
     const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
@@ -541,7 +546,11 @@ TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
   ModelType::PointType lonely;
   lonely.Fill(500.0);
   model->SetPoint(model->GetNumberOfPoints(), lonely);
-  model->InitializeStandardAttributes();
+  for (const auto & a : l.source->GetOutput()->GetPointArrays())
+  {
+    auto & array = model->GetPointArray(a.first); // one more tuple for the new vertex, or the arrays are refused
+    array.Values.resize(array.Values.size() + array.NumberOfComponents, 0.0);
+  }
   auto forces = l.pressure;
   forces.push_back(Vector3::Zero());
   filter->SetInput(model);

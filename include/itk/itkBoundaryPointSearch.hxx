@@ -20,6 +20,7 @@
 
 #include "itkBoundaryPointSearch.h"
 
+#include "itkModelImageOverlap.h"
 #include "itkMultiThreaderBase.h"
 
 #include <cmath>
@@ -42,6 +43,7 @@ BoundaryPointSearch<TImage>::SetImage(const ImageType * image)
   {
     itkExceptionMacro("the image to search is null or empty");
   }
+  ModelImageOverlap::CheckFinite(image, "boundary search");
   m_Image = image;
   m_Interpolator->SetInputImage(image);
   this->Modified();
@@ -97,6 +99,17 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
   {
     itkExceptionMacro("profile step " << m_ProfileStep << " must be positive");
   }
+  // Where the model is now (after any initial transform): outside the image, nothing could be found.
+  std::vector<PointType> surface;
+  surface.reserve(m_SurfaceVertices.size());
+  for (const IdentifierType v : m_SurfaceVertices)
+  {
+    if (v < positions.size())
+    {
+      surface.push_back(positions[v]);
+    }
+  }
+  ModelImageOverlap::CheckPoints(surface, m_Image.GetPointer(), "boundary search");
   // The profile's smoothing kernel (normalised Gaussian on the samples), the same for every vertex.
   const double        sigma = this->GetEffectiveProfileSmoothing();
   const int           kernelRadius = sigma > 0.0 ? static_cast<int>(std::ceil(3.0 * sigma / m_ProfileStep)) : 0;

@@ -19,6 +19,7 @@
 #define itkImageToTetrahedronDataFilter_hxx
 
 #include "itkImageToTetrahedronDataFilter.h"
+#include "itkModelImageOverlap.h"
 
 #include "itkDefaultConvertPixelTraits.h"
 #include "itkMultiThreaderBase.h"
@@ -193,6 +194,9 @@ ImageToTetrahedronDataFilter<TImage>::GenerateData()
   {
     itkExceptionMacro("the model has no cells");
   }
+  // Outside the image every tetrahedron would quote the nearest border voxel.
+  ModelImageOverlap::Check(input, image, this->GetNameOfClass());
+  ModelImageOverlap::CheckFinite(image, this->GetNameOfClass());
   const auto         tets = input->GetCheckedTetrahedra();
   const unsigned int n = this->NumberOfComponents();
   const bool         scalarOnly = m_Statistic == StatisticType::Median || m_Statistic == StatisticType::MajorityLabel;
