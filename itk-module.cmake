@@ -18,6 +18,7 @@ itk_module(DeformableBiomechanicalModels
     ITKIOGDCM
   PRIVATE_DEPENDS
     ITKGDCM
+    ITKZLIB
   COMPILE_DEPENDS
     ITKImageSources
   TEST_DEPENDS

@@ -33,6 +33,7 @@
 #include "itkTetrahedronGeometry.h"
 #include "itkVoronoiLabelFill.h"
 
+#include "itkImageFileIntegrity.h"
 #include "itkImageFileWriter.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkNiftiImageIOFactory.h"
@@ -105,7 +106,7 @@ main(int argc, char * argv[])
       auto writer = itk::ImageFileWriter<FrameType>::New();
       writer->SetInput(source->GetOutput());
       writer->SetFileName(outputDirectory + (phase == 0.0 ? "/ed.nii.gz" : "/es.nii.gz"));
-      writer->Update();
+      itk::ImageFileIntegrity::Write(writer.GetPointer());
     }
     std::cout << "phantom (bFFE 256x256x18, 1.3 x 1.3 x 6 mm, oblique): EDV " << phantom->GetCavityVolume(0.0) / 1000
               << " mL, ESV " << phantom->GetCavityVolume(phantom->GetEndSystolicPhase()) / 1000 << " mL, EF "
@@ -142,10 +143,10 @@ main(int argc, char * argv[])
     auto labelWriter = itk::ImageFileWriter<LabelImageType>::New();
     labelWriter->SetInput(sparse);
     labelWriter->SetFileName(outputDirectory + "/sparse-labels.nii.gz");
-    labelWriter->Update();
+    itk::ImageFileIntegrity::Write(labelWriter.GetPointer());
     labelWriter->SetInput(fill->GetOutput());
     labelWriter->SetFileName(outputDirectory + "/filled-labels.nii.gz");
-    labelWriter->Update();
+    itk::ImageFileIntegrity::Write(labelWriter.GetPointer());
     const double fraction = static_cast<double>(agree) / total;
     std::cout << "voronoi fill of 1-in-36 sparse tissue labels: " << 100 * fraction << " % of " << total
               << " voxels get their true tissue\n";

@@ -25,6 +25,7 @@
 #include "itkModelSliceOverlay.h"
 #include "itkSequenceFrameExtractor.h"
 
+#include "itkImageFileIntegrity.h"
 #include "itkImageFileWriter.h"
 #include "itkMetaImageIOFactory.h"
 #include "itkNiftiImageIOFactory.h"
@@ -249,7 +250,7 @@ main(int argc, char * argv[])
       writer->SetInput(sequence);
       writer->SetFileName(outputDirectory + "/study.nii.gz");
       writer->UseCompressionOn();
-      writer->Update();
+      itk::ImageFileIntegrity::Write(writer.GetPointer());
     }
 
     auto analyzer = AnalyzerType::New();
@@ -376,7 +377,7 @@ main(int argc, char * argv[])
                << std::setfill('0') << t << "_slice" << std::setw(2) << k << ".png";
           writer->SetInput(itk::ModelSliceOverlay::Render(frame, k, analyzer->GetModel(t), size[0] < 128 ? 4 : 2));
           writer->SetFileName(name.str());
-          writer->Update();
+          itk::ImageFileIntegrity::Write(writer.GetPointer());
         }
       }
       Plot(outputDirectory);

@@ -21,6 +21,7 @@
 #include "itkVoronoiLabelFill.h"
 
 #include "itkImageFileReader.h"
+#include "itkImageFileIntegrity.h"
 #include "itkImageFileWriter.h"
 
 #include <cstdlib>
@@ -97,25 +98,28 @@ main(int argc, char * argv[])
   }
   try
   {
+    itk::ImageFileIntegrity::CheckReadable(argv[1]);
     auto reader = itk::ImageFileReader<LabelImageType>::New();
     reader->SetFileName(argv[1]);
     filter->SetInput(reader->GetOutput());
+    // The mask's reader lives as long as the pipeline: its output alone cannot update itself.
+    auto maskReader = itk::ImageFileReader<FilterType::MaskImageType>::New();
     if (!maskFile.empty())
     {
-      auto maskReader = itk::ImageFileReader<FilterType::MaskImageType>::New();
+      itk::ImageFileIntegrity::CheckReadable(maskFile);
       maskReader->SetFileName(maskFile);
       filter->SetMaskImage(maskReader->GetOutput());
     }
     auto writer = itk::ImageFileWriter<LabelImageType>::New();
     writer->SetInput(filter->GetOutput());
     writer->SetFileName(argv[2]);
-    writer->Update();
+    itk::ImageFileIntegrity::Write(writer.GetPointer());
     if (!distanceFile.empty())
     {
       auto distanceWriter = itk::ImageFileWriter<FilterType::DistanceImageType>::New();
       distanceWriter->SetInput(filter->GetDistanceMap());
       distanceWriter->SetFileName(distanceFile);
-      distanceWriter->Update();
+      itk::ImageFileIntegrity::Write(distanceWriter.GetPointer());
     }
   }
   catch (const itk::ExceptionObject & e)

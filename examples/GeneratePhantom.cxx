@@ -23,6 +23,7 @@
 #include "itkCardiacPhantomImageSource.h"
 #include "itkLeftVentricleModelSource.h"
 
+#include "itkImageFileIntegrity.h"
 #include "itkImageFileWriter.h"
 #include "itkMetaImageIOFactory.h"
 #include "itkNiftiImageIOFactory.h"
@@ -185,7 +186,7 @@ main(int argc, char * argv[])
     writer->SetInput(source->GetOutput());
     writer->SetFileName(outputDirectory + "/phantom." + format);
     writer->UseCompressionOn();
-    writer->Update();
+    itk::ImageFileIntegrity::Write(writer.GetPointer());
 
     const itk::CardiacPhantom * phantom = source->GetModifiablePhantom();
     std::ofstream               csv((outputDirectory + "/ground-truth.csv").c_str());

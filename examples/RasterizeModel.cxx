@@ -26,6 +26,7 @@
 #include "itkImageToTetrahedronDataFilter.h"
 #include "itkMeshToImageRasterizer.h"
 
+#include "itkImageFileIntegrity.h"
 #include "itkImageFileWriter.h"
 
 #include <iostream>
@@ -109,7 +110,7 @@ main(int argc, char * argv[])
     auto idWriter = itk::ImageFileWriter<IdImageType>::New();
     idWriter->SetInput(rasterizer->GetOutput());
     idWriter->SetFileName(argv[3]);
-    idWriter->Update();
+    itk::ImageFileIntegrity::Write(idWriter.GetPointer());
     itk::SizeValueType inside = 0;
     for (itk::SizeValueType v = 0; v < image->GetLargestPossibleRegion().GetNumberOfPixels(); ++v)
     {
@@ -130,7 +131,7 @@ main(int argc, char * argv[])
       {
         floatRasterizer->SetOutputMode(FloatRasterizer::OutputModeType::Coverage);
         writer->SetFileName(coverageFile);
-        writer->Update();
+        itk::ImageFileIntegrity::Write(writer.GetPointer());
       }
       if (!paintFile.empty())
       {
@@ -138,7 +139,7 @@ main(int argc, char * argv[])
         floatRasterizer->SetCellArrayName(paintArray);
         floatRasterizer->SetOutsideValue(0.0f);
         writer->SetFileName(paintFile);
-        writer->Update();
+        itk::ImageFileIntegrity::Write(writer.GetPointer());
       }
     }
 

@@ -91,17 +91,17 @@ main(int argc, char * argv[])
     if (option == "--criterion")
     {
       need(1);
-      const std::string c = argv[++i];
-      registration->SetCriterion(c == "leastsquares" ? RegistrationType::CriterionType::LeastSquares
-                                                     : RegistrationType::CriterionType::Symmetric);
+      const unsigned int c = dbm_example::ParseChoice(option, argv[++i], { "symmetric", "leastsquares" });
+      registration->SetCriterion(c == 1 ? RegistrationType::CriterionType::LeastSquares
+                                        : RegistrationType::CriterionType::Symmetric);
     }
     else if (option == "--final-stage")
     {
       need(1);
-      const std::string s = argv[++i];
-      registration->SetFinalStage(s == "rigid"        ? RegistrationType::StageType::Rigid
-                                  : s == "similarity" ? RegistrationType::StageType::Similarity
-                                                      : RegistrationType::StageType::Affine);
+      const unsigned int s = dbm_example::ParseChoice(option, argv[++i], { "rigid", "similarity", "affine" });
+      registration->SetFinalStage(s == 0   ? RegistrationType::StageType::Rigid
+                                  : s == 1 ? RegistrationType::StageType::Similarity
+                                           : RegistrationType::StageType::Affine);
     }
     else if (option == "--centre")
     {

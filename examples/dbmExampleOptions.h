@@ -24,6 +24,7 @@
 #include "itkBoundaryPointSearch.h"
 
 #include <cmath>
+#include <initializer_list>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -79,6 +80,31 @@ ParseCount(const std::string & option, const char * text, unsigned int minimum, 
     ExitOnBadOption();
   }
   return static_cast<unsigned int>(value);
+}
+
+/** The position of `text` among `choices`; exits with a message naming the option and the choices otherwise
+ * (an unknown value must not silently become the default). */
+inline unsigned int
+ParseChoice(const std::string & option, const std::string & text, std::initializer_list<const char *> choices)
+{
+  unsigned int index = 0;
+  for (const char * choice : choices)
+  {
+    if (text == choice)
+    {
+      return index;
+    }
+    ++index;
+  }
+  std::cerr << "option " << option << ": unknown value '" << text << "' (";
+  const char * separator = "";
+  for (const char * choice : choices)
+  {
+    std::cerr << separator << choice;
+    separator = ", ";
+  }
+  std::cerr << ")\n";
+  ExitOnBadOption();
 }
 
 constexpr const char * BoundaryOptionsHelp =

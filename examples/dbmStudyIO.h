@@ -26,6 +26,7 @@
 #include "itkCardiacMotionAnalyzer.h"
 #include "itkCineImageSeriesReader.h"
 #include "itkLeftVentricleInitializer.h"
+#include "itkImageFileIntegrity.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
 #include "itkSequenceFrameExtractor.h"
@@ -63,6 +64,7 @@ ReadSequence(const std::string & input, const std::string & series, bool & fromD
   {
     if (!itksys::SystemTools::FileExists(input))
       itkGenericExceptionMacro("no file or folder " << input);
+    itk::ImageFileIntegrity::CheckReadable(input);
     auto reader = itk::ImageFileReader<SequenceType>::New();
     reader->SetFileName(input);
     reader->Update();
@@ -85,6 +87,7 @@ ReadFrame(const std::string & input, int phase, const std::string & series = "")
   unsigned int dimensions = 4;
   if (!itksys::SystemTools::FileIsDirectory(input))
   {
+    itk::ImageFileIntegrity::CheckReadable(input);
     auto io = itk::ImageIOFactory::CreateImageIO(input.c_str(), itk::ImageIOFactory::FileModeEnum::ReadMode);
     if (!io)
       itkGenericExceptionMacro("cannot read " << input << " as an image");

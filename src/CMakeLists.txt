@@ -9,6 +9,7 @@ set(DeformableBiomechanicalModels_SRCS
   itkModelSliceOverlay.cxx
   itkMyocardialStrainFilter.cxx
   itkCineStudyIndex.cxx
+  itkImageFileIntegrity.cxx
   itkVTKFileScreening.cxx
   itkVTKUnstructuredGridConversion.cxx
   itkBiomechanicalModelFileReader.cxx

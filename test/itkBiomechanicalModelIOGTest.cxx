@@ -19,6 +19,8 @@
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkBiomechanicalModelSeriesWriter.h"
+#include "itkImageFileIntegrity.h"
+#include "itkImageFileWriter.h"
 #include "itkMeshFileReader.h"
 #include "itkMeshFileWriter.h"
 #include "itkTetrahedralMeshTopology.h"
@@ -452,4 +454,71 @@ TEST(VTKUnstructuredGridMeshIO, CanReadOnlyUnstructuredGrids)
   io->SetFileName(grid);
   io->SetCellDataArrayName("NoSuchArray");
   EXPECT_NE(ExceptionText([&] { io->ReadMeshInformation(); }).find("NoSuchArray"), std::string::npos);
+}
+
+// ITK 5.2's NIfTI reader fills a cut-off file with zeros and its writer reports no failure to write: the
+// checks see both, and a header that declares 4 GB of pixels is refused before anything is allocated.
+TEST(ImageFileIntegrity, CutShortFilesAndFailedWritesAreErrors)
+{
+  using ImageType = itk::Image<float, 3>;
+  auto                image = ImageType::New();
+  ImageType::SizeType size;
+  size.Fill(10);
+  image->SetRegions(size);
+  image->Allocate();
+  image->FillBuffer(7.0f);
+  const std::string nii = dbm_test::ScratchPath("integrity.nii");
+  const std::string gz = dbm_test::ScratchPath("integrity.nii.gz");
+  for (const std::string & file : { nii, gz })
+  {
+    auto writer = itk::ImageFileWriter<ImageType>::New();
+    writer->SetInput(image);
+    writer->SetFileName(file);
+    EXPECT_NO_THROW(itk::ImageFileIntegrity::Write(writer.GetPointer()));
+    EXPECT_NO_THROW(itk::ImageFileIntegrity::CheckReadable(file));
+  }
+  std::ifstream     in(nii.c_str(), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(bytes.size(), 352u + 4000u); // NIfTI-1: 348-byte header and 4 bytes of extension flags
+
+  const std::string cut = dbm_test::ScratchPath("cut.nii");
+  WriteText(cut, bytes.substr(0, bytes.size() - 4)); // one voxel short
+  std::string text = ExceptionText([&] { itk::ImageFileIntegrity::CheckReadable(cut); });
+  EXPECT_NE(text.find("is cut short: it holds 4348 bytes"), std::string::npos) << text;
+  EXPECT_NE(text.find("declares 4000 bytes of pixel data (1000 pixels)"), std::string::npos) << text;
+
+  // The header alone, declaring 1024^3 voxels (dim[1..3], int16 at bytes 42-47; little-endian file).
+  std::string huge = bytes.substr(0, 352);
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    huge[42 + 2 * d] = 0;
+    huge[43 + 2 * d] = 4;
+  }
+  const std::string header = dbm_test::ScratchPath("huge.nii");
+  WriteText(header, huge);
+  text = ExceptionText([&] { itk::ImageFileIntegrity::CheckReadable(header); });
+  EXPECT_NE(text.find("declares 4294967296 bytes"), std::string::npos) << text;
+
+  // A .nii.gz cut in half: the gzip stream ends early.
+  std::ifstream     gin(gz.c_str(), std::ios::binary);
+  const std::string gzBytes((std::istreambuf_iterator<char>(gin)), std::istreambuf_iterator<char>());
+  const std::string cutGz = dbm_test::ScratchPath("cut.nii.gz");
+  WriteText(cutGz, gzBytes.substr(0, gzBytes.size() / 2));
+  text = ExceptionText([&] { itk::ImageFileIntegrity::CheckReadable(cutGz); });
+  EXPECT_NE(text.find("cut.nii.gz"), std::string::npos) << text;
+  EXPECT_FALSE(text.empty());
+
+  // Writing onto a directory, or where nothing can be created.
+  auto writer = itk::ImageFileWriter<ImageType>::New();
+  writer->SetInput(image);
+  writer->SetFileName(dbm_test::ScratchPath(""));
+  text = ExceptionText([&] { itk::ImageFileIntegrity::Write(writer.GetPointer()); });
+  EXPECT_NE(text.find("it is a directory"), std::string::npos) << text;
+  writer->SetFileName("/proc/dbm-integrity-test.nii.gz");
+  text = ExceptionText([&] { itk::ImageFileIntegrity::Write(writer.GetPointer()); });
+  EXPECT_NE(text.find("/proc/dbm-integrity-test.nii.gz"), std::string::npos) << text;
+  EXPECT_NE(ExceptionText([&] {
+              itk::ImageFileIntegrity::CheckReadable(dbm_test::ScratchPath("none.nii"));
+            }).find("no such file"),
+            std::string::npos);
 }
