@@ -117,6 +117,11 @@ if(DBM_BUILD_EXAMPLES)
   add_test(NAME ExampleOptions.NotANumberNamesTheOption COMMAND GeneratePhantom --ef abc --output-dir unused)
   add_test(NAME ExampleOptions.CountOutOfRangeNamesTheOption
     COMMAND CardiacMotionAnalysis --phantom bffe --output-dir unused --iterations -1)
+  # An unknown choice is an error that lists the choices (it once silently took the default).
+  add_test(NAME ExampleOptions.UnknownChoiceNamesTheChoices
+    COMMAND RegisterModel model.vtu image.nii.gz out.vtu out.tfm --criterion bogus)
+  set_tests_properties(ExampleOptions.UnknownChoiceNamesTheChoices PROPERTIES
+    PASS_REGULAR_EXPRESSION "option --criterion: unknown value 'bogus' \\(symmetric, leastsquares\\)")
   set_tests_properties(ExampleOptions.NotANumberNamesTheOption PROPERTIES
     PASS_REGULAR_EXPRESSION "option --ef: 'abc' is not a number")
   set_tests_properties(ExampleOptions.CountOutOfRangeNamesTheOption PROPERTIES

@@ -1,4 +1,4 @@
-# Runs RegisterModel on the first frame of a three-frame phantom (the initializer needs 3 frames) and checks
+# First, without --phase on the 4D phantom: an error that says so. Then runs RegisterModel on the first frame of a three-frame phantom (the initializer needs 3 frames) and checks
 # that it reports every ICP iteration (its observer was once attached as a const command, which the filter's
 # non-const events never call) and writes the registered model and the transform; then ModelInfo on the
 # registered model, whose LV cavity must be the phantom's exact end-diastolic cavity (ground-truth.csv) within
@@ -8,6 +8,13 @@ execute_process(COMMAND "${GENERATE_PHANTOM}" --frames 3 --output-dir "${WORK_DI
                 OUTPUT_QUIET ERROR_VARIABLE err)
 if(NOT rv EQUAL 0)
   message(FATAL_ERROR "GeneratePhantom failed (${rv}):\n${err}")
+endif()
+# A 4D image given to a 3D tool without --phase is an error (it once used frame 0 and dropped the direction).
+execute_process(COMMAND "${PROGRAM}" "${WORK_DIR}/generic-model.vtu" "${WORK_DIR}/phantom.nii.gz"
+                        "${WORK_DIR}/unused.vtu" "${WORK_DIR}/unused.tfm"
+                RESULT_VARIABLE rv OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rv EQUAL 0 OR NOT err MATCHES "holds 3 phases: choose one with --phase \\(0-2\\)")
+  message(FATAL_ERROR "RegisterModel on a 4D image without --phase (${rv}):\n${out}\n${err}")
 endif()
 execute_process(COMMAND "${PROGRAM}" "${WORK_DIR}/generic-model.vtu" "${WORK_DIR}/phantom.nii.gz"
                         "${WORK_DIR}/registered.vtu" "${WORK_DIR}/registered.tfm" --phase 0
