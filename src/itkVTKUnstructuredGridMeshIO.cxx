@@ -211,11 +211,12 @@ SelectArray(vtkDataSetAttributes * attributes, const std::string & name)
   return nullptr;
 }
 
+// Copies the array into `out` as T, or only checks that it can (out == nullptr): ReadMeshInformation checks,
+// because ITK 5.2's MeshFileReader leaks its buffer when a Read...() call throws.
 template <typename T>
 void
-CopyArrayToBuffer(vtkDataArray * array, void * buffer)
+CopyArrayToBuffer(vtkDataArray * array, T * out)
 {
-  T *             out = static_cast<T *>(buffer);
   const vtkIdType n = array->GetNumberOfTuples() * array->GetNumberOfComponents();
   const int       type = array->GetDataType();
   const bool      isReal = type == VTK_FLOAT || type == VTK_DOUBLE;
@@ -224,13 +225,16 @@ CopyArrayToBuffer(vtkDataArray * array, void * buffer)
   if (array->GetDataTypeSize() == static_cast<int>(sizeof(T)) && isReal == std::is_floating_point<T>::value &&
       isSigned == std::is_signed<T>::value && array->HasStandardMemoryLayout())
   {
-    std::copy_n(static_cast<const T *>(array->GetVoidPointer(0)), n, out);
+    if (out != nullptr)
+    {
+      std::copy_n(static_cast<const T *>(array->GetVoidPointer(0)), n, out);
+    }
     return;
   }
+  const int components = array->GetNumberOfComponents();
   for (vtkIdType i = 0; i < n; ++i)
   {
-    const double v =
-      array->GetComponent(i / array->GetNumberOfComponents(), static_cast<int>(i % array->GetNumberOfComponents()));
+    const double v = array->GetComponent(i / components, static_cast<int>(i % components));
     if (!std::is_floating_point<T>::value &&
         !(std::isfinite(v) && v == std::floor(v) && v >= static_cast<double>(std::numeric_limits<T>::lowest()) &&
           v < std::ldexp(1.0, std::numeric_limits<T>::digits)))
@@ -239,7 +243,32 @@ CopyArrayToBuffer(vtkDataArray * array, void * buffer)
                                                                     << "' holds " << v << " at value " << i
                                                                     << ", which its integer pixel type cannot hold");
     }
-    out[i] = static_cast<T>(v);
+    if (out != nullptr)
+    {
+      out[i] = static_cast<T>(v);
+    }
+  }
+}
+
+// Points per cell of the fixed-size cell types (0: any number, polygons).
+vtkIdType
+FixedPointCount(int vtkType)
+{
+  switch (vtkType)
+  {
+    case VTK_VERTEX:
+      return 1;
+    case VTK_LINE:
+      return 2;
+    case VTK_TRIANGLE:
+      return 3;
+    case VTK_QUAD:
+    case VTK_TETRA:
+      return 4;
+    case VTK_HEXAHEDRON:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -317,6 +346,12 @@ VTKUnstructuredGridMeshIO::ReadMeshInformation()
   {
     ITKCellOf(grid->GetCellType(c), c); // reject unsupported cells before any buffer is filled
     grid->GetCellPoints(c, ids);
+    const vtkIdType expected = FixedPointCount(grid->GetCellType(c));
+    if ((expected > 0 && ids->GetNumberOfIds() != expected) || ids->GetNumberOfIds() < 1)
+    {
+      itkExceptionMacro("'" << this->m_FileName << "': cell " << c << " (VTK cell type " << grid->GetCellType(c)
+                            << ") has " << ids->GetNumberOfIds() << " point ids, not " << expected);
+    }
     bufferSize += 2 + static_cast<SizeValueType>(ids->GetNumberOfIds());
   }
   this->SetNumberOfCells(static_cast<SizeValueType>(grid->GetNumberOfCells()));
@@ -360,10 +395,16 @@ VTKUnstructuredGridMeshIO::ReadMeshInformation()
   if (m_Internals->PointArray != nullptr)
   {
     describe(m_Internals->PointArray, true, this);
+    DispatchComponent(this->GetPointPixelComponentType(), [&](auto tag) {
+      CopyArrayToBuffer(m_Internals->PointArray, static_cast<decltype(tag)>(nullptr));
+    });
   }
   if (m_Internals->CellArray != nullptr)
   {
     describe(m_Internals->CellArray, false, this);
+    DispatchComponent(this->GetCellPixelComponentType(), [&](auto tag) {
+      CopyArrayToBuffer(m_Internals->CellArray, static_cast<decltype(tag)>(nullptr));
+    });
   }
 }
 
@@ -398,17 +439,15 @@ VTKUnstructuredGridMeshIO::ReadCells(void * buffer)
 void
 VTKUnstructuredGridMeshIO::ReadPointData(void * buffer)
 {
-  DispatchComponent(this->GetPointPixelComponentType(), [&](auto tag) {
-    CopyArrayToBuffer<typename std::remove_pointer<decltype(tag)>::type>(m_Internals->PointArray, buffer);
-  });
+  DispatchComponent(this->GetPointPixelComponentType(),
+                    [&](auto tag) { CopyArrayToBuffer(m_Internals->PointArray, static_cast<decltype(tag)>(buffer)); });
 }
 
 void
 VTKUnstructuredGridMeshIO::ReadCellData(void * buffer)
 {
-  DispatchComponent(this->GetCellPixelComponentType(), [&](auto tag) {
-    CopyArrayToBuffer<typename std::remove_pointer<decltype(tag)>::type>(m_Internals->CellArray, buffer);
-  });
+  DispatchComponent(this->GetCellPixelComponentType(),
+                    [&](auto tag) { CopyArrayToBuffer(m_Internals->CellArray, static_cast<decltype(tag)>(buffer)); });
 }
 
 bool
