@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of the model readers with Clang (ASan + UBSan) and runs each for
-# FUZZ_SECONDS (default 60), starting from test/fuzz/corpus. A crash, sanitizer report, leak, timeout or
+# Builds the libFuzzer targets of the model readers with Clang (ASan + UBSan) and runs each from
+# test/fuzz/corpus: by default FUZZ_RUNS (250000, about 50 s each on this machine) inputs from the fixed seed
+# FUZZ_SEED (1), so that a CI run is reproducible and a red one can be replayed; FUZZ_SECONDS=N runs for N
+# seconds from a random seed instead (longer fuzzing campaigns). A crash, sanitizer report, leak, timeout or
 # out-of-memory stops the run with a non-zero status; the input is saved as BUILD_DIR/<target>-crash-*
 # (copy it into test/fuzz/corpus as crash-<what>.vtk/.vtu, where the test suite reads it in every build).
 # Usage: scripts/run-fuzzers.sh [BUILD_DIR]   (default build-fuzz)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${1:-build-fuzz}
-seconds=${FUZZ_SECONDS:-60}
+if [[ -n "${FUZZ_SECONDS:-}" ]]; then
+  budget=(-max_total_time="$FUZZ_SECONDS")
+  what="$FUZZ_SECONDS s"
+else
+  budget=(-runs="${FUZZ_RUNS:-250000}" -seed="${FUZZ_SEED:-1}")
+  what="${FUZZ_RUNS:-250000} inputs from seed ${FUZZ_SEED:-1}"
+fi
 if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
@@ -18,16 +26,17 @@ CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInf
 cmake --build "$build_dir" -j"${JOBS:-2}" --target fuzz_BiomechanicalModelFileReader fuzz_VTKUnstructuredGridMeshIO
 for target in fuzz_BiomechanicalModelFileReader fuzz_VTKUnstructuredGridMeshIO; do
   corpus="$build_dir/corpus-$target"
+  rm -rf "$corpus"
   mkdir -p "$corpus"
   cp test/fuzz/corpus/* "$corpus/"
-  echo "run-fuzzers: $target for $seconds s"
+  echo "run-fuzzers: $target, $what"
   log="$build_dir/$target.log"
   status=0
   # -detect_leaks=0: VTK 9.1's XML reader leaks its cell-types array (about 400 bytes) whenever it fails inside
   # that array (vtkXMLUnstructuredGridReader.cxx:287, e.g. a malformed InformationKey), which screening cannot
   # rule out short of re-implementing VTK's XML reader. The module's own leaks are checked by the sanitizer
   # test suite, which reads every file of test/fuzz/corpus with LeakSanitizer on.
-  ASAN_OPTIONS=detect_leaks=0 "$build_dir/test/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+  ASAN_OPTIONS=detect_leaks=0 "$build_dir/test/fuzz/$target" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
     -detect_leaks=0 \
     -dict=test/fuzz/vtk.dict -artifact_prefix="$build_dir/$target-" -print_final_stats=1 "$corpus" >"$log" 2>&1 ||
     status=$?

@@ -115,8 +115,11 @@ public:
     }
     // Exactly "X.Y": VTK reads the version with sscanf, and on anything else falls back to the old cell layout
     // while the file may hold the new one.
-    std::string number = version.substr(magic.size());
-    number.erase(std::remove_if(number.begin(), number.end(), IsSpace), number.end());
+    // Trimmed at both ends only: "Version0 5.1" is not 5.1 to VTK's sscanf.
+    std::string       number = version.substr(magic.size());
+    const std::size_t begin = number.find_first_not_of(" \t\r");
+    const std::size_t end = number.find_last_not_of(" \t\r");
+    number = begin == std::string::npos ? std::string() : number.substr(begin, end - begin + 1);
     const std::size_t dot = number.find('.');
     Int               major = 0;
     Int               minor = 0;
