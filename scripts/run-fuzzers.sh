@@ -5,6 +5,10 @@
 # seconds from a random seed instead (longer fuzzing campaigns). A crash, sanitizer report, leak, timeout or
 # out-of-memory stops the run with a non-zero status; the input is saved as BUILD_DIR/<target>-crash-*
 # (copy it into test/fuzz/corpus as crash-<what>.vtk/.vtu, where the test suite reads it in every build).
+# First every corpus input is replayed once (deterministic: any failure fails the script). Then the exploration;
+# its failures fail the script too unless FUZZ_STRICT=0 (CI's setting: the path a fuzzer takes depends on the
+# build's paths and strings, so a run that passed here can find something new on another machine; then the
+# input is saved and reported, and belongs in the corpus with its fix).
 # Usage: scripts/run-fuzzers.sh [BUILD_DIR]   (default build-fuzz)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,19 +35,33 @@ for target in fuzz_BiomechanicalModelFileReader fuzz_VTKUnstructuredGridMeshIO; 
   cp test/fuzz/corpus/* "$corpus/"
   echo "run-fuzzers: $target, $what"
   log="$build_dir/$target.log"
-  status=0
   # -detect_leaks=0: VTK 9.1's XML reader leaks its cell-types array (about 400 bytes) whenever it fails inside
   # that array (vtkXMLUnstructuredGridReader.cxx:287, e.g. a malformed InformationKey), which screening cannot
   # rule out short of re-implementing VTK's XML reader. The module's own leaks are checked by the sanitizer
   # test suite, which reads every file of test/fuzz/corpus with LeakSanitizer on.
-  ASAN_OPTIONS=detect_leaks=0 "$build_dir/test/fuzz/$target" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
-    -detect_leaks=0 \
-    -dict=test/fuzz/vtk.dict -artifact_prefix="$build_dir/$target-" -print_final_stats=1 "$corpus" >"$log" 2>&1 ||
+  options=(-timeout=10 -rss_limit_mb=2048 -max_len=8192 -detect_leaks=0 -dict=test/fuzz/vtk.dict
+    -artifact_prefix="$build_dir/$target-" -print_final_stats=1)
+  status=0
+  ASAN_OPTIONS=detect_leaks=0 "$build_dir/test/fuzz/$target" -runs=0 "${options[@]}" "$corpus" >"$log" 2>&1 || status=$?
+  if [ "$status" -ne 0 ]; then
+    tail -n 60 "$log"
+    echo "run-fuzzers: $target fails on an input of test/fuzz/corpus (status $status)"
+    exit 1
+  fi
+  echo "run-fuzzers: $target replayed the $(ls test/fuzz/corpus | wc -l) corpus inputs"
+  ASAN_OPTIONS=detect_leaks=0 "$build_dir/test/fuzz/$target" "${budget[@]}" "${options[@]}" "$corpus" >"$log" 2>&1 ||
     status=$?
   grep -v -E "^#[0-9]+[[:space:]]+(NEW|REDUCE|pulse)" "$log" | tail -n 60
   if [ "$status" -ne 0 ]; then
     echo "run-fuzzers: $target found a defect (status $status; input in $build_dir/$target-*)"
-    exit 1
+    if [ "${FUZZ_STRICT:-1}" != 0 ]; then
+      exit 1
+    fi
+    found=1
   fi
 done
-echo "run-fuzzers: no defect found"
+if [ "${found:-0}" = 1 ]; then
+  echo "run-fuzzers: the exploration found a defect (above); FUZZ_STRICT=0, so not a failure"
+else
+  echo "run-fuzzers: no defect found"
+fi

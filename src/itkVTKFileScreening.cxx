@@ -313,7 +313,8 @@ private:
       this->Fail(what + " has the data type '" + type + "'; cell data are integers");
     }
     this->EndOfDeclaration();
-    if (count * (m_Binary ? size : 2) > this->Remaining() + 1)
+    // Binary values are exactly `size` bytes each; ASCII ones at least a character and a separator.
+    if ((m_Binary && count * size > this->Remaining()) || (!m_Binary && count > 0 && 2 * count - 1 > this->Remaining()))
     {
       this->Fail(what + " declares " + std::to_string(count) + " values, but only " +
                  std::to_string(this->Remaining()) + " bytes follow");

@@ -209,7 +209,18 @@ ReadGrid(const std::string & fileName)
     itkGenericExceptionMacro("cannot read '" << fileName << "': no such file");
   }
   // VTK's readers trust the file's counts; they are checked before VTK sees the file.
-  VTKFileScreening::ScreenFile(fileName, format == FileFormat::XML);
+  try
+  {
+    VTKFileScreening::ScreenFile(fileName, format == FileFormat::XML);
+  }
+  catch (const ExceptionObject &)
+  {
+    throw;
+  }
+  catch (const std::exception & e)
+  {
+    itkGenericExceptionMacro("cannot read '" << fileName << "': " << e.what());
+  }
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   {
     OutputCapture capture;

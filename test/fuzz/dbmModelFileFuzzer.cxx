@@ -37,11 +37,16 @@ namespace
 std::string
 WriteInput(const std::uint8_t * data, std::size_t size)
 {
-  const char *      marker = "<VTKFile";
-  const bool        isXML = std::search(data, data + size, marker, marker + std::strlen(marker)) != data + size;
-  const char *      directory = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-  const std::string path = std::string(directory) + "/dbm-fuzz-" + std::to_string(getpid()) + (isXML ? ".vtu" : ".vtk");
-  std::ofstream     out(path.c_str(), std::ios::binary | std::ios::trunc);
+  const char * marker = "<VTKFile";
+  const bool   isXML = std::search(data, data + size, marker, marker + std::strlen(marker)) != data + size;
+  const char * directory = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
+  // A fixed name: the name reaches the readers' comparisons, and a varying one would vary the fuzzer's path.
+#ifdef DBM_FUZZ_MESH_IO
+  const std::string path = std::string(directory) + "/dbm-fuzz-meshio" + (isXML ? ".vtu" : ".vtk");
+#else
+  const std::string path = std::string(directory) + "/dbm-fuzz-model" + (isXML ? ".vtu" : ".vtk");
+#endif
+  std::ofstream out(path.c_str(), std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char *>(data), static_cast<std::streamsize>(size));
   return path;
 }
