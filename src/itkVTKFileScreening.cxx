@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -94,6 +95,24 @@ LegacyTypeSize(const std::string & type)
   };
   const auto it = sizes.find(Lower(type));
   return it == sizes.end() ? -1 : it->second;
+}
+
+// The first cell whose point count (the step from `start`, then between consecutive cell ends) is outside
+// 1..MaximumPointsPerCell, or ends.size() when every one is within: the rule of both formats' cell offsets.
+std::size_t
+FirstBadCellEnd(const std::vector<Int> & ends, std::size_t first, Int start)
+{
+  Int previous = start;
+  for (std::size_t c = first; c < ends.size(); ++c)
+  {
+    const Int n = ends[c] - previous;
+    if (n < 1 || n > MaximumPointsPerCell)
+    {
+      return c;
+    }
+    previous = ends[c];
+  }
+  return ends.size();
 }
 
 class LegacyScanner
@@ -295,11 +314,11 @@ private:
       }
       // VTK reads ASCII values with operator>>, which stops inside a token such as "0CELL_TYPES" and then
       // misreads the rest of the file.
-      char * end = nullptr;
-      (void)std::strtod(token.c_str(), &end);
-      if (end == token.c_str() || *end != '\0')
+      char *       end = nullptr;
+      const double value = std::strtod(token.c_str(), &end);
+      if (end == token.c_str() || *end != '\0' || !std::isfinite(value))
       {
-        this->Fail(what + " value " + std::to_string(i) + " is '" + token.substr(0, 40) + "', not a number");
+        this->Fail(what + " value " + std::to_string(i) + " is '" + token.substr(0, 40) + "', not a finite number");
       }
     }
   }
@@ -430,15 +449,15 @@ private:
     {
       this->Fail("OFFSETS starts at " + std::to_string(offsets.front()) + ", not 0");
     }
+    const std::size_t bad = offsets.empty() ? 0 : FirstBadCellEnd(offsets, 1, offsets.front());
+    if (bad < offsets.size())
+    {
+      this->Fail("OFFSETS goes from " + std::to_string(offsets[bad - 1]) + " to " + std::to_string(offsets[bad]) +
+                 " at cell " + std::to_string(bad - 1) + " (offsets must increase by 1 to " +
+                 std::to_string(MaximumPointsPerCell) + ")");
+    }
     for (std::size_t c = 1; c < offsets.size(); ++c)
     {
-      const Int n = offsets[c] - offsets[c - 1];
-      if (n < 1 || n > MaximumPointsPerCell)
-      {
-        this->Fail("OFFSETS goes from " + std::to_string(offsets[c - 1]) + " to " + std::to_string(offsets[c]) +
-                   " at cell " + std::to_string(c - 1) + " (offsets must increase by 1 to " +
-                   std::to_string(MaximumPointsPerCell) + ")");
-      }
       if (offsets[c] > connectivityCount)
       {
         this->Fail("OFFSETS value " + std::to_string(offsets[c]) + " is past the " + std::to_string(connectivityCount) +
@@ -1157,17 +1176,12 @@ private:
   void
   CheckOffsets(const std::vector<Int> & offsets) const
   {
-    Int previous = 0;
-    for (std::size_t c = 0; c < offsets.size(); ++c)
+    const std::size_t bad = FirstBadCellEnd(offsets, 0, 0);
+    if (bad < offsets.size())
     {
-      const Int n = offsets[c] - previous;
-      if (offsets[c] < previous || n < 1 || n > MaximumPointsPerCell)
-      {
-        this->Fail("the cell offsets go from " + std::to_string(previous) + " to " + std::to_string(offsets[c]) +
-                   " at cell " + std::to_string(c) + " (they must increase by 1 to " +
-                   std::to_string(MaximumPointsPerCell) + " per cell)");
-      }
-      previous = offsets[c];
+      this->Fail("the cell offsets go from " + std::to_string(bad == 0 ? 0 : offsets[bad - 1]) + " to " +
+                 std::to_string(offsets[bad]) + " at cell " + std::to_string(bad) + " (they must increase by 1 to " +
+                 std::to_string(MaximumPointsPerCell) + " per cell)");
     }
   }
 

@@ -208,25 +208,14 @@ ReadGrid(const std::string & fileName)
   {
     itkGenericExceptionMacro("cannot read '" << fileName << "': no such file");
   }
-  // VTK's readers trust the file's counts; they are checked before VTK sees the file.
-  try
-  {
-    VTKFileScreening::ScreenFile(fileName, format == FileFormat::XML);
-  }
-  catch (const ExceptionObject &)
-  {
-    throw;
-  }
-  catch (const std::exception & e)
-  {
-    itkGenericExceptionMacro("cannot read '" << fileName << "': " << e.what());
-  }
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   {
     OutputCapture capture;
     unsigned long errorCode = 0;
     try
     {
+      // VTK's readers trust the file's counts; they are checked before VTK sees the file.
+      VTKFileScreening::ScreenFile(fileName, format == FileFormat::XML);
       if (format == FileFormat::XML)
       {
         auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
@@ -262,7 +251,7 @@ ReadGrid(const std::string & fileName)
     }
     catch (const std::exception & e)
     {
-      // No standard exception may leave a reader: it becomes an ITK one that names the file.
+      // No standard exception may leave the screening or a reader: it becomes an ITK one that names the file.
       itkGenericExceptionMacro("cannot read '" << fileName << "': " << e.what());
     }
     // A warning while reading means the data did not match its declaration (e.g. fewer points than

@@ -227,7 +227,7 @@ TEST(BiomechanicalModelFileReader, BadFilesGiveClearErrors)
   WriteText(shortPoints,
             LegacyGrid("POINTS 4 double\n0 0 0 1 0 0 0 1 0\n", "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n"));
   text = ExceptionText([&] { ReadModel(shortPoints); });
-  EXPECT_NE(text.find("POINTS value 9 is 'CELLS', not a number"), std::string::npos) << text;
+  EXPECT_NE(text.find("POINTS value 9 is 'CELLS', not a finite number"), std::string::npos) << text;
 
   // A triangle where tetrahedra are expected.
   const std::string triangle = dbm_test::ScratchPath("triangle.vtk");
