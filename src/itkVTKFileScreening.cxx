@@ -17,6 +17,15 @@
  *=========================================================================*/
 #include "itkVTKFileScreening.h"
 
+#include <vtkInformationDoubleKey.h>
+#include <vtkInformationDoubleVectorKey.h>
+#include <vtkInformationIdTypeKey.h>
+#include <vtkInformationIntegerKey.h>
+#include <vtkInformationIntegerVectorKey.h>
+#include <vtkInformationKeyLookup.h>
+#include <vtkInformationStringKey.h>
+#include <vtkInformationStringVectorKey.h>
+#include <vtkInformationUnsignedLongKey.h>
 #include <vtkLZ4DataCompressor.h>
 #include <vtkLZMADataCompressor.h>
 #include <vtkSmartPointer.h>
@@ -28,6 +37,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <vector>
@@ -81,6 +91,54 @@ ParseInteger(const std::string & token, Int & value)
   }
   value = negative ? -v : v;
   return true;
+}
+
+// A number as operator>> reads it whole: strtod also takes hexadecimal, "inf" and "nan", which it does not.
+bool
+IsPlainNumber(const std::string & token)
+{
+  if (token.empty() || token.find_first_not_of("0123456789+-.eE") != std::string::npos)
+  {
+    return false;
+  }
+  char *       end = nullptr;
+  const double value = std::strtod(token.c_str(), &end);
+  return end != token.c_str() && *end == '\0' && std::isfinite(value);
+}
+
+// The whitespace-separated words of a line.
+std::vector<std::string>
+Words(const std::string & line)
+{
+  std::vector<std::string> words;
+  std::size_t              i = 0;
+  while (i < line.size())
+  {
+    while (i < line.size() && IsSpace(line[i]))
+    {
+      ++i;
+    }
+    const std::size_t start = i;
+    while (i < line.size() && !IsSpace(line[i]))
+    {
+      ++i;
+    }
+    if (i > start)
+    {
+      words.push_back(line.substr(start, i - start));
+    }
+  }
+  return words;
+}
+
+// Text from a file for a message: at most 40 bytes, other bytes than printable ASCII as '?'.
+std::string
+Printable(const std::string & text)
+{
+  std::string out = text.substr(0, 40);
+  std::replace_if(
+    out.begin(), out.end(), [](char c) { return c < 0x20 || c > 0x7e; }, '?');
+  return out;
 }
 
 // Bytes per value of a legacy VTK data type in BINARY files (big-endian); 0 for "bit", -1 if unknown.
@@ -314,9 +372,7 @@ private:
       }
       // VTK reads ASCII values with operator>>, which stops inside a token such as "0CELL_TYPES" and then
       // misreads the rest of the file.
-      char *       end = nullptr;
-      const double value = std::strtod(token.c_str(), &end);
-      if (end == token.c_str() || *end != '\0' || !std::isfinite(value))
+      if (!IsPlainNumber(token))
       {
         this->Fail(what + " value " + std::to_string(i) + " is '" + token.substr(0, 40) + "', not a finite number");
       }
@@ -439,12 +495,14 @@ private:
       this->Fail("expected OFFSETS after CELLS in a version 5 file");
     }
     const std::vector<Int> offsets = this->ReadIntegers(offsetCount, this->Required("the OFFSETS type"), "OFFSETS");
+    this->OptionalMetadata(1, "OFFSETS");
     if (Lower(this->Required("CONNECTIVITY")) != "connectivity")
     {
       this->Fail("expected CONNECTIVITY after OFFSETS");
     }
     const std::vector<Int> connectivity =
       this->ReadIntegers(connectivityCount, this->Required("the CONNECTIVITY type"), "CONNECTIVITY");
+    this->OptionalMetadata(1, "CONNECTIVITY");
     if (!offsets.empty() && offsets.front() != 0)
     {
       this->Fail("OFFSETS starts at " + std::to_string(offsets.front()) + ", not 0");
@@ -477,41 +535,192 @@ private:
     m_Cells = offsets.empty() ? 0 : offsetCount - 1;
   }
 
-  void
-  Metadata()
+  // One line as VTK's ReadLine sees it. Lines VTK would see differently from a byte scan are refused: a NUL
+  // ends VTK's C string (a line starting with one is blank to it), a carriage return is kept, and lines of
+  // 255 bytes or more are cut.
+  std::string
+  MetadataLine(const std::string & what)
   {
-    (void)this->Line();
-    // COMPONENT_NAMES (one name per line) and INFORMATION blocks, ended by an empty line. VTK reads each
-    // INFORMATION block's declared number of NAME/DATA line pairs and loops forever if the file ends first.
+    const std::size_t start = m_Position;
+    std::size_t       end = m_Bytes.find('\n', start);
+    if (end == std::string::npos)
+    {
+      end = m_Bytes.size();
+    }
+    const std::string line = m_Bytes.substr(start, end - start);
+    if (line.size() >= 255)
+    {
+      this->Fail("a METADATA line of " + what + " is " + std::to_string(line.size()) +
+                 " bytes long (VTK reads up to 254)");
+    }
+    for (const char c : { '\0', '\r' })
+    {
+      if (line.find(c) != std::string::npos)
+      {
+        this->Fail("a METADATA line of " + what + " holds a " + (c == '\0' ? "NUL byte" : "carriage return"));
+      }
+    }
+    m_Position = std::min(end + 1, m_Bytes.size());
+    return line;
+  }
+
+  // After an array's values VTK's ReadArray skips spaces and newlines and takes the array to have metadata when
+  // the line there (or the bytes right after binary values) starts with "metadata" in any case. It never
+  // returns from a run of 256 spaces. Whatever looks like METADATA but would not be read as such is refused,
+  // so that the screening and VTK see the same sections.
+  void
+  OptionalMetadata(Int components, const std::string & what)
+  {
+    std::size_t lineStart = m_Position; // where VTK peeks
+    std::size_t p = m_Position;
+    for (;;)
+    {
+      std::size_t spaces = 0;
+      while (p + spaces < m_Bytes.size() && m_Bytes[p + spaces] == ' ')
+      {
+        ++spaces;
+      }
+      if (spaces >= 256)
+      {
+        this->Fail("a run of " + std::to_string(spaces) + " spaces follows " + what +
+                   "; VTK 9.1 never finishes reading it");
+      }
+      p += spaces;
+      if (p >= m_Bytes.size() || m_Bytes[p] != '\n')
+      {
+        break;
+      }
+      lineStart = ++p;
+    }
+    while (p < m_Bytes.size() && IsSpace(m_Bytes[p]))
+    {
+      ++p;
+    }
+    if (Lower(m_Bytes.substr(p, 8)) != "metadata")
+    {
+      return;
+    }
+    if (p != lineStart)
+    {
+      this->Fail("the METADATA after " + what +
+                 " does not start its line, or follows a tab or carriage return, so VTK would not read it");
+    }
+    m_Position = p + 8;
+    if (!this->MetadataLine(what).empty())
+    {
+      this->Fail("the METADATA line of " + what + " holds more than METADATA");
+    }
+    this->Metadata(components, what);
+  }
+
+  // VTK writes a METADATA block as COMPONENT_NAMES (one line per component) and INFORMATION blocks, ended by an
+  // empty line, and reads as many lines for each as their content says. Only what VTK writes is accepted.
+  void
+  Metadata(Int components, const std::string & what)
+  {
     while (m_Position < m_Bytes.size())
     {
-      const std::string line = this->Line();
-      if (std::all_of(line.begin(), line.end(), IsSpace))
+      const std::string line = this->MetadataLine(what);
+      if (line.empty())
       {
         return;
       }
-      if (line.compare(0, 11, "INFORMATION") != 0)
+      const std::vector<std::string> words = Words(line);
+      const std::string              first = Lower(words.empty() ? std::string() : words[0]);
+      if (first == "component_names" && words.size() == 1)
       {
-        continue; // COMPONENT_NAMES and the names
+        for (Int c = 0; c < components; ++c)
+        {
+          if (m_Position >= m_Bytes.size())
+          {
+            this->Fail("the file ends in the COMPONENT_NAMES of " + what + ", after " + std::to_string(c) + " of its " +
+                       std::to_string(components) + " names");
+          }
+          (void)this->MetadataLine(what);
+        }
+        continue;
       }
-      std::string count = line.substr(11);
-      count.erase(std::remove_if(count.begin(), count.end(), IsSpace), count.end());
       Int keys = -1;
-      if (!ParseInteger(count, keys) || keys < 0 || keys > (1 << 16))
+      if (first != "information" || words.size() != 2 || !ParseInteger(words[1], keys) || keys < 0 || keys > (1 << 16))
       {
-        this->Fail("METADATA has the INFORMATION count '" + count.substr(0, 40) + "'");
+        this->Fail("a METADATA line of " + what + " is '" + Printable(line) +
+                   "', neither COMPONENT_NAMES nor INFORMATION and a key count");
       }
       for (Int k = 0; k < keys; ++k)
       {
-        const std::string name = this->Line();
-        const std::string data = this->Line();
-        if (name.compare(0, 5, "NAME ") != 0 || name.find(" LOCATION ") == std::string::npos ||
-            data.compare(0, 4, "DATA") != 0)
-        {
-          this->Fail("METADATA INFORMATION declares " + std::to_string(keys) + " keys, but key " + std::to_string(k) +
-                     " is not a NAME ... LOCATION ... line and a DATA line");
-        }
+        this->InformationKey(k, keys, what);
       }
+    }
+  }
+
+  // One NAME ... LOCATION ... line and the DATA lines VTK reads for that key's type.
+  void
+  InformationKey(Int k, Int keys, const std::string & what)
+  {
+    const std::string where =
+      "INFORMATION key " + std::to_string(k) + " of " + std::to_string(keys) + " (" + what + ")";
+    const std::vector<std::string> name = Words(this->MetadataLine(what));
+    if (name.size() != 4 || name[0] != "NAME" || name[2] != "LOCATION")
+    {
+      this->Fail(where + " is not a 'NAME <name> LOCATION <location>' line");
+    }
+    vtkInformationKey * key = vtkInformationKeyLookup::Find(name[1], name[3]);
+    if (key == nullptr)
+    {
+      this->Fail(where + " is " + Printable(name[3]) + "::" + Printable(name[1]) + ", not a key VTK knows");
+    }
+    const std::vector<std::string> data = Words(this->MetadataLine(what));
+    // operator>> must read every value whole, or VTK's stream fails and it reads a different number of lines.
+    const bool integral = vtkInformationIntegerKey::SafeDownCast(key) != nullptr ||
+                          vtkInformationIdTypeKey::SafeDownCast(key) != nullptr ||
+                          vtkInformationUnsignedLongKey::SafeDownCast(key) != nullptr ||
+                          vtkInformationIntegerVectorKey::SafeDownCast(key) != nullptr;
+    const auto value = [integral](const std::string & word) {
+      Int v = 0;
+      return integral
+               ? ParseInteger(word, v) && v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max()
+               : IsPlainNumber(word);
+    };
+    const bool values = data.size() >= 2 && std::all_of(data.begin() + 1, data.end(), value);
+    Int        length = -1;
+    bool       good = !data.empty() && data[0] == "DATA";
+    if (vtkInformationDoubleKey::SafeDownCast(key) != nullptr ||
+        vtkInformationIntegerKey::SafeDownCast(key) != nullptr ||
+        vtkInformationIdTypeKey::SafeDownCast(key) != nullptr ||
+        vtkInformationUnsignedLongKey::SafeDownCast(key) != nullptr)
+    {
+      good = good && data.size() == 2 && values;
+    }
+    else if (vtkInformationDoubleVectorKey::SafeDownCast(key) != nullptr ||
+             vtkInformationIntegerVectorKey::SafeDownCast(key) != nullptr)
+    {
+      // VTK leaves the rest of an empty vector's line for the next key, so a zero length is refused.
+      good = good && values && ParseInteger(data[1], length) && length > 0 &&
+             data.size() == 2 + static_cast<std::size_t>(length);
+    }
+    else if (vtkInformationStringKey::SafeDownCast(key) != nullptr)
+    {
+      good = good && data.size() == 2;
+    }
+    else if (vtkInformationStringVectorKey::SafeDownCast(key) != nullptr)
+    {
+      good = good && data.size() == 2 && ParseInteger(data[1], length) && length >= 0 && length <= (1 << 16);
+      for (Int i = 0; good && i < length; ++i)
+      {
+        if (m_Position >= m_Bytes.size())
+        {
+          this->Fail("the file ends in the strings of " + where);
+        }
+        (void)this->MetadataLine(what);
+      }
+    }
+    else
+    {
+      this->Fail(where + " is " + Printable(name[1]) + ", a " + key->GetClassName() + ", which VTK cannot read");
+    }
+    if (!good)
+    {
+      this->Fail(where + " (" + Printable(name[1]) + ") is not followed by a DATA line that VTK reads for it");
     }
   }
 
@@ -535,11 +744,6 @@ private:
     const Int         arrays = this->Count("the FIELD '" + name + "' array count", 1 << 20);
     for (Int a = 0; a < arrays; ++a)
     {
-      while (this->Peek() == "metadata")
-      {
-        (void)this->Required("METADATA");
-        this->Metadata();
-      }
       const std::string arrayName = this->Required("a FIELD array name");
       if (arrayName == "NULL_ARRAY")
       {
@@ -559,6 +763,7 @@ private:
       this->NewArrayName(arrayName);
       this->SkipValues(
         tuples * components, this->Required("the type of '" + arrayName + "'"), "array '" + arrayName + "'");
+      this->OptionalMetadata(components, "array '" + arrayName + "'");
     }
   }
 
@@ -588,21 +793,25 @@ private:
       }
       (void)this->Required("the lookup table name");
       this->SkipValues(n * components, type, "SCALARS '" + name + "'");
+      this->OptionalMetadata(components, "SCALARS '" + name + "'");
     }
     else if (keyword == "vectors" || keyword == "normals" || keyword == "tensors" || keyword == "tensors6")
     {
       const Int components = keyword == "tensors" ? 9 : (keyword == "tensors6" ? 6 : 3);
       this->SkipValues(n * components, this->Required("the type"), keyword + " '" + name + "'");
+      this->OptionalMetadata(components, keyword + " '" + name + "'");
     }
     else if (keyword == "texture_coordinates")
     {
       const Int dimension = this->Count("the texture dimension", 3);
       this->SkipValues(n * dimension, this->Required("the type"), "TEXTURE_COORDINATES '" + name + "'");
+      this->OptionalMetadata(dimension, "TEXTURE_COORDINATES '" + name + "'");
     }
     else if (keyword == "color_scalars")
     {
       const Int components = this->Count("the COLOR_SCALARS component count", MaximumComponents);
       this->SkipValues(n * components, m_Binary ? "unsigned_char" : "float", "COLOR_SCALARS '" + name + "'");
+      this->OptionalMetadata(components, "COLOR_SCALARS '" + name + "'");
     }
     else if (keyword == "lookup_table")
     {
@@ -612,6 +821,7 @@ private:
     else // global_ids, pedigree_ids, edge_flags
     {
       this->SkipValues(n, this->Required("the type"), keyword + " '" + name + "'");
+      this->OptionalMetadata(1, keyword + " '" + name + "'");
     }
   }
 
@@ -626,6 +836,7 @@ private:
       }
       m_Points = this->Count("the POINTS count");
       this->SkipValues(3 * m_Points, this->Required("the POINTS type"), "POINTS");
+      this->OptionalMetadata(3, "POINTS");
     }
     else if (keyword == "cells")
     {
@@ -664,10 +875,6 @@ private:
     else if (keyword == "field")
     {
       this->Field();
-    }
-    else if (keyword == "metadata")
-    {
-      this->Metadata();
     }
     else if (keyword == "scalars" || keyword == "vectors" || keyword == "normals" || keyword == "tensors" ||
              keyword == "tensors6" || keyword == "texture_coordinates" || keyword == "color_scalars" ||

@@ -260,8 +260,66 @@ TEST(BiomechanicalModelFileReader, BadFilesGiveClearErrors)
   EXPECT_NE(text.find("no such file"), std::string::npos) << text;
 }
 
+// VTK reads an array's METADATA block line by line with rules of its own (a line starting with a NUL byte is
+// blank, a METADATA indented by a space is not one, a run of 256 spaces is never left); the screening must read
+// the same lines or refuse, because otherwise it checks one file and VTK reads another.
+TEST(BiomechanicalModelFileReader, MetadataIsReadAsVTKReadsItOrRefused)
+{
+  const std::string cells = "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n";
+  const std::string range = "NAME L2_NORM_RANGE LOCATION vtkDataArray\n";
+  // Metadata after POINTS, and the message expected ("" when the file is a valid model).
+  const std::vector<std::pair<std::string, std::string>> cases = {
+    { "METADATA\nCOMPONENT_NAMES\nx\n\n\n\n", "" }, // VTK writes unnamed components as empty lines
+    { "METADATA\nINFORMATION 1\n" + range + "DATA 2 0 1.7\n\n", "" },
+    { "METADATA\nCOMPONENT_NAMES\nx\ny\nz\nINFORMATION 1\n" + range + "DATA 2 0 1.7\n\n", "" },
+    { "METADATA\nINFORMATION 1\nNAME NO_SUCH_KEY LOCATION vtkDataArray\nDATA 1\n\n",
+      "is vtkDataArray::NO_SUCH_KEY, not a key VTK knows" },
+    { "METADATA\nINFORMATION 1\n" + range + "DATA 2 0 0x1\n\n", "is not followed by a DATA line that VTK reads" },
+    { "METADATA\nINFORMATION 1\n" + range + "DATA 0\n\n", "is not followed by a DATA line that VTK reads" },
+    { "METADATA\nINFORMATION 1\nL2_NORM_RANGE\n\n", "is not a 'NAME <name> LOCATION <location>' line" },
+    { " METADATA\nINFORMATION 0\n\n", "does not start its line" },
+    { "\tMETADATA\nINFORMATION 0\n\n", "or follows a tab" },
+    { "METADATA extra\nINFORMATION 0\n\n", "holds more than METADATA" },
+    { "METADATA\nINFORMATION 0\r\n\n", "holds a carriage return" },
+    { "METADATA\n" + std::string(1, '\0') + "\nINFORMATION 0\n\n", "holds a NUL byte" },
+    { "METADATA\nCOMPONENT_NAMES\n" + std::string(300, 'x') + "\n\n\n\n", "is 300 bytes long" },
+    { "METADATA\nINFORMATION x\n\n", "is 'INFORMATION x', neither COMPONENT_NAMES nor INFORMATION" },
+    { "METADATA\nCOMPONENT_NAMES\nx\n\n", "is '4 0 1 2 3', neither COMPONENT_NAMES" }, // 3 names: x, "", CELLS
+    { std::string(256, ' ') + "\n", "a run of 256 spaces follows POINTS" },
+    { std::string(255, ' ') + "\n", "" },
+  };
+  const std::string path = dbm_test::ScratchPath("metadata.vtk");
+  for (const auto & c : cases)
+  {
+    SCOPED_TRACE(c.first.substr(0, 60));
+    WriteText(path, LegacyGrid(fourPoints + c.first, cells));
+    const std::string text = ExceptionText([&] { ReadModel(path); });
+    if (c.second.empty())
+    {
+      EXPECT_EQ(text, "");
+      EXPECT_EQ(ReadModel(path)->GetNumberOfCells(), 1u);
+    }
+    else
+    {
+      EXPECT_NE(text.find(c.second), std::string::npos) << text;
+      EXPECT_NE(text.find("POINTS"), std::string::npos) << text;
+    }
+  }
+  // Where VTK does not look for METADATA (after CELL_TYPES), and a file ending among the names.
+  WriteText(path, LegacyGrid(fourPoints, cells + "METADATA\nINFORMATION 0\n\n"));
+  std::string text = ExceptionText([&] { ReadModel(path); });
+  EXPECT_NE(text.find("unknown section 'metadata'"), std::string::npos) << text;
+  WriteText(path,
+            LegacyGrid(fourPoints,
+                       cells + "POINT_DATA 4\nSCALARS s double 1\nLOOKUP_TABLE default\n0 0 0 0\n"
+                               "METADATA\nCOMPONENT_NAMES\n"));
+  text = ExceptionText([&] { ReadModel(path); });
+  EXPECT_NE(text.find("the file ends in the COMPONENT_NAMES of SCALARS 's', after 0 of its 1 names"), std::string::npos)
+    << text;
+}
+
 // test/fuzz/corpus: the seeds of the fuzzers (good-*: one 2-tetrahedron model in every format VTK writes),
-// the reproducers of the defects a hostile review found (bad-*: before the file screening, VTK crashed,
+// the reproducers of the defects a hostile review found (bad-*: before the file screening, VTK crashed, hung,
 // allocated 96 GB or returned a corrupt model on them) and what the fuzzers found (crash-*). Under the
 // sanitizer build this is also the memory check of every one of them.
 TEST(BiomechanicalModelFileReader, FuzzCorpusGoodFilesReadBadFilesFailClearly)
@@ -293,6 +351,9 @@ TEST(BiomechanicalModelFileReader, FuzzCorpusGoodFilesReadBadFilesFailClearly)
     { "bad-number-of-cells-negative.vtu", { "NumberOfCells=\"-5\"", true } },
     { "bad-4e9-points.vtu", { "declares 4000000000 points", true } },
     { "bad-components-negative.vtu", { "NumberOfComponents=\"-3\"", true } },
+    { "bad-metadata-nul-line.vtk", { "a METADATA line of POINTS holds a NUL byte", true } },
+    { "bad-spaces-after-points.vtk", { "a run of 300 spaces follows POINTS", true } },
+    { "bad-component-names-short.vtk", { "is 'OFFSETS vtktypeint64', neither COMPONENT_NAMES nor INFORMATION", true } },
   };
   itk::VTKUnstructuredGridMeshIOFactory::RegisterOneFactory();
   itksys::Directory directory;
@@ -342,7 +403,7 @@ TEST(BiomechanicalModelFileReader, FuzzCorpusGoodFilesReadBadFilesFailClearly)
       EXPECT_NE(meshText.find(it->second.Text), std::string::npos) << meshText;
     }
   }
-  EXPECT_EQ(good, 14u);
+  EXPECT_EQ(good, 16u);
   EXPECT_EQ(bad, expected.size());
 }
 
