@@ -518,3 +518,77 @@ TEST(MeshToImageRasterizer, APlainMeshAsInputIsNamed)
   EXPECT_NE(text.find("rasterizer's input model is an itk::Mesh, not an itk::BiomechanicalModel"), std::string::npos)
     << text;
 }
+
+// The portable 128-bit integer of the exact face predicates, against products known in closed form.
+TEST(TetrahedronRasterization, Int128ArithmeticIsExact)
+{
+  using Int128 = itk::TetrahedronRasterization::Int128;
+  const long long big = std::numeric_limits<long long>::max(); // 2^63 - 1
+  // (2^63 - 1)^2 = 2^126 - 2^64 + 1: high limb 2^62 - 1, low limb 1.
+  const Int128 square = Int128(big) * Int128(big);
+  EXPECT_EQ(square.High, (std::uint64_t{ 1 } << 62) - 1);
+  EXPECT_EQ(square.Low, 1u);
+  EXPECT_EQ(square.Sign(), 1);
+  // -(2^63 - 1)^2 is its two's complement; adding the square back gives 0.
+  const Int128 negative = Int128(-big) * Int128(big);
+  EXPECT_EQ(negative.Sign(), -1);
+  EXPECT_EQ((negative + square).Sign(), 0);
+  EXPECT_EQ((negative + square).Low, 0u);
+  // 2^40 cubed = 2^120 (a three-factor product like the predicates' n . x terms), then minus one.
+  const Int128 cube = Int128(1LL << 40) * Int128(1LL << 40) * Int128(1LL << 40);
+  EXPECT_EQ(cube.High, std::uint64_t{ 1 } << 56);
+  EXPECT_EQ(cube.Low, 0u);
+  const Int128 cubeMinusOne = cube - Int128(1);
+  EXPECT_EQ(cubeMinusOne.High, (std::uint64_t{ 1 } << 56) - 1);
+  EXPECT_EQ(cubeMinusOne.Low, ~std::uint64_t{ 0 });
+  // Signs of products of mixed signs, and a difference of equal large products.
+  EXPECT_EQ((Int128(-3) * Int128(1LL << 62) * Int128(1LL << 40)).Sign(), -1);
+  EXPECT_EQ((Int128(-3) * Int128(-(1LL << 62)) * Int128(1LL << 40)).Sign(), 1);
+  const Int128 a = Int128((1LL << 41) + 7) * Int128((1LL << 41) - 5) * Int128(-(1LL << 40) + 3);
+  const Int128 b = Int128(-(1LL << 40) + 3) * Int128((1LL << 41) + 7) * Int128((1LL << 41) - 5);
+  EXPECT_EQ((a - b).Sign(), 0);
+  EXPECT_EQ((a - b + Int128(1)).Sign(), 1);
+  EXPECT_EQ((a - b - Int128(1)).Sign(), -1);
+}
+
+// The exact inside test is invariant under a translation by whole voxels; an overflow at large coordinates
+// (2^23 voxels, near the accepted bound) would break that. Faces pass through centres, so ties are decided.
+TEST(TetrahedronRasterization, ExactPredicateIsTranslationInvariantAtLargeCoordinates)
+{
+  using R = itk::TetrahedronRasterization;
+  const std::array<R::Coordinate, 4> base = {
+    { { 0.0, 0.0, 0.0 }, { 4.0, 0.0, 0.0 }, { 0.0, 4.0, 0.0 }, { 1.3, 1.7, 4.0 } }
+  };
+  const std::array<itk::IdentifierType, 4> ids = { { 3, 1, 0, 2 } };
+  const double                             shifts[] = { 8388608.0, -8388608.0, 16777200.0 };
+  const R::Tetrahedron                     t0 = R::Prepare(base, ids);
+  unsigned int                             inside = 0;
+  for (const double shift : shifts)
+  {
+    std::array<R::Coordinate, 4> moved = base;
+    for (auto & v : moved)
+    {
+      v[0] += shift;
+      v[1] -= shift / 2;
+      v[2] += shift / 4;
+    }
+    const R::Tetrahedron t1 = R::Prepare(moved, ids);
+    const auto           s = static_cast<long long>(shift);
+    for (long long k = -1; k <= 5; ++k)
+    {
+      for (long long j = -1; j <= 5; ++j)
+      {
+        for (long long i = -1; i <= 5; ++i)
+        {
+          const bool in = R::ContainsExactly(t0, i, j, k);
+          inside += in ? 1 : 0;
+          ASSERT_EQ(R::ContainsExactly(t1, i + s, j - s / 2, k + s / 4), in)
+            << i << " " << j << " " << k << " " << shift;
+        }
+      }
+    }
+  }
+  // Centres strictly inside, and on the faces z = 0, y = 0, x = 0 (ties decided by the +i, +j, +k rule).
+  EXPECT_GT(inside, 3u * 5u);
+}
+

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -56,6 +57,63 @@ public:
   using RegionType = ImageRegion<3>;
   using Coordinate = std::array<double, 3>;
   using FixedCoordinate = std::array<long long, 3>;
+
+  /** A signed 128-bit integer in portable C++: two's complement in two 64-bit limbs, arithmetic modulo 2^128,
+   * hence exact whenever the true result fits, which the coordinate bound below guarantees for the face
+   * predicates. It replaces the compiler extension __int128, which MSVC lacks; the predicates run only for
+   * the rare centres within rounding of a face, so its speed does not matter. */
+  struct Int128
+  {
+    std::uint64_t Low{ 0 };
+    std::uint64_t High{ 0 };
+
+    Int128() = default;
+    Int128(long long value) // NOLINT(google-explicit-constructor): an integer literal or coordinate is one
+      : Low(static_cast<std::uint64_t>(value))
+      , High(value < 0 ? ~std::uint64_t{ 0 } : std::uint64_t{ 0 })
+    {}
+
+    friend Int128
+    operator+(const Int128 & a, const Int128 & b)
+    {
+      Int128 r;
+      r.Low = a.Low + b.Low;
+      r.High = a.High + b.High + (r.Low < a.Low ? 1u : 0u);
+      return r;
+    }
+    friend Int128
+    operator-(const Int128 & a)
+    {
+      Int128 r;
+      r.Low = ~a.Low + 1u;
+      r.High = ~a.High + (r.Low == 0 ? 1u : 0u);
+      return r;
+    }
+    friend Int128
+    operator-(const Int128 & a, const Int128 & b)
+    {
+      return a + (-b);
+    }
+    friend Int128
+    operator*(const Int128 & a, const Int128 & b)
+    {
+      // The full 128-bit product of the low limbs from 32-bit halves; the high limbs only add to the top half.
+      constexpr std::uint64_t mask = 0xffffffffu;
+      const std::uint64_t     a0 = a.Low & mask, a1 = a.Low >> 32, b0 = b.Low & mask, b1 = b.Low >> 32;
+      const std::uint64_t     p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+      const std::uint64_t     middle = (p00 >> 32) + (p01 & mask) + (p10 & mask);
+      Int128                  r;
+      r.Low = (middle << 32) | (p00 & mask);
+      r.High = p11 + (p01 >> 32) + (p10 >> 32) + (middle >> 32) + a.High * b.Low + a.Low * b.High;
+      return r;
+    }
+    /** -1, 0 or +1. */
+    int
+    Sign() const
+    {
+      return (High >> 63) != 0 ? -1 : ((High | Low) != 0 ? 1 : 0);
+    }
+  };
 
   /** 16 fractional bits; coordinates beyond 2^24 voxels from the grid are refused (the 128-bit determinants
    * of snapped coordinates then cannot overflow). */
@@ -98,7 +156,7 @@ public:
    * vertices in increasing id order (so that the two tetrahedra of a face get exactly opposite planes).
    * Returns false if the snapped tetrahedron is flat at that face. */
   static bool
-  ExactFacePlane(const Tetrahedron & t, unsigned int f, __int128 normal[3], __int128 & offset)
+  ExactFacePlane(const Tetrahedron & t, unsigned int f, Int128 normal[3], Int128 & offset)
   {
     std::array<unsigned int, 3> local;
     unsigned int                n = 0;
@@ -113,17 +171,18 @@ public:
     const FixedCoordinate & a = t.Fixed[local[0]];
     const FixedCoordinate & b = t.Fixed[local[1]];
     const FixedCoordinate & c = t.Fixed[local[2]];
-    __int128                u[3], w[3];
+    Int128                  u[3], w[3];
     for (unsigned int d = 0; d < 3; ++d)
     {
-      u[d] = static_cast<__int128>(b[d]) - a[d];
-      w[d] = static_cast<__int128>(c[d]) - a[d];
+      u[d] = Int128(b[d]) - Int128(a[d]);
+      w[d] = Int128(c[d]) - Int128(a[d]);
     }
     normal[0] = u[1] * w[2] - u[2] * w[1];
     normal[1] = u[2] * w[0] - u[0] * w[2];
     normal[2] = u[0] * w[1] - u[1] * w[0];
     offset = -(normal[0] * a[0] + normal[1] * a[1] + normal[2] * a[2]);
-    const __int128 side = normal[0] * t.Fixed[f][0] + normal[1] * t.Fixed[f][1] + normal[2] * t.Fixed[f][2] + offset;
+    const int side =
+      (normal[0] * t.Fixed[f][0] + normal[1] * t.Fixed[f][1] + normal[2] * t.Fixed[f][2] + offset).Sign();
     if (side < 0)
     {
       for (unsigned int d = 0; d < 3; ++d)
@@ -196,18 +255,17 @@ public:
     {
       return false;
     }
-    const __int128 p[3] = { static_cast<__int128>(i) * 65536,
-                            static_cast<__int128>(j) * 65536,
-                            static_cast<__int128>(k) * 65536 };
+    const Int128 p[3] = { Int128(i * 65536), Int128(j * 65536), Int128(k * 65536) };
     for (unsigned int f = 0; f < 4; ++f)
     {
-      __int128 n[3], offset;
+      Int128 n[3], offset;
       if (!ExactFacePlane(t, f, n, offset))
       {
         return false;
       }
-      const __int128 s = n[0] * p[0] + n[1] * p[1] + n[2] * p[2] + offset;
-      const bool     tieInside = n[0] > 0 || (n[0] == 0 && (n[1] > 0 || (n[1] == 0 && n[2] > 0)));
+      const int  s = (n[0] * p[0] + n[1] * p[1] + n[2] * p[2] + offset).Sign();
+      const int  n0 = n[0].Sign(), n1 = n[1].Sign(), n2 = n[2].Sign();
+      const bool tieInside = n0 > 0 || (n0 == 0 && (n1 > 0 || (n1 == 0 && n2 > 0)));
       if (s < 0 || (s == 0 && !tieInside))
       {
         return false;
