@@ -592,3 +592,68 @@ TEST(TetrahedronRasterization, ExactPredicateIsTranslationInvariantAtLargeCoordi
   EXPECT_GT(inside, 3u * 5u);
 }
 
+// Values the output pixel type cannot hold would be truncated or wrapped into other labels: errors instead.
+TEST(MeshToImageRasterizer, ValuesThePixelTypeCannotHoldAreErrors)
+{
+  auto                  model = dbm_test::CubeBlock(2, 4.0, false); // 8 cubes of 6 (or 5) tetrahedra
+  itk::Point<double, 3> origin;
+  origin.Fill(0.0);
+  IdImageType::DirectionType identity;
+  identity.SetIdentity();
+  auto       reference = Grid({ { 8, 8, 8 } }, itk::Vector<double, 3>(1.0), origin, identity);
+  const auto cells = model->GetNumberOfCells();
+
+  auto coverage = itk::MeshToImageRasterizer<itk::Image<int, 3>>::New();
+  coverage->SetInput(model);
+  coverage->SetReferenceImage(reference);
+  coverage->SetOutputMode(itk::MeshToImageRasterizer<itk::Image<int, 3>>::OutputModeType::Coverage);
+  std::string text = dbm_test::ExceptionText([&] { coverage->Update(); });
+  EXPECT_NE(text.find("needs a floating-point pixel type"), std::string::npos) << text;
+
+  // Ids: a 7-bit type cannot number them all; an unsigned type's default OutsideValue 0 is tetrahedron 0's id.
+  auto tiny = itk::MeshToImageRasterizer<itk::Image<signed char, 3>>::New();
+  tiny->SetInput(dbm_test::CubeBlock(4, 2.0, false));
+  tiny->SetReferenceImage(reference);
+  text = dbm_test::ExceptionText([&] { tiny->Update(); });
+  EXPECT_NE(text.find("holds ids up to 127"), std::string::npos) << text;
+  auto unsignedIds = itk::MeshToImageRasterizer<itk::Image<unsigned short, 3>>::New();
+  unsignedIds->SetInput(model);
+  unsignedIds->SetReferenceImage(reference);
+  text = dbm_test::ExceptionText([&] { unsignedIds->Update(); });
+  EXPECT_NE(text.find("OutsideValue 0 is also the id of tetrahedron 0"), std::string::npos) << text;
+  unsignedIds->SetOutsideValue(static_cast<unsigned short>(cells)); // one past the last id: fine
+  EXPECT_NO_THROW(unsignedIds->Update());
+  const auto   signedIds = Rasterize(model, reference);
+  unsigned int differ = 0;
+  for (SizeValueType i = 0; i < 512; ++i)
+  {
+    const int id = signedIds->GetBufferPointer()[i];
+    differ += unsignedIds->GetOutput()->GetBufferPointer()[i] != (id < 0 ? cells : static_cast<SizeValueType>(id));
+  }
+  EXPECT_EQ(differ, 0u);
+
+  // Cell values: a fraction into an integer type, and a value beyond the type's range.
+  model->AddCellArray("Stiffness", 1, itk::ModelDataArray::ValueKind::Real, 2.0);
+  model->GetCellArray("Stiffness")(5, 0) = 2.5;
+  auto painter = itk::MeshToImageRasterizer<itk::Image<unsigned char, 3>>::New();
+  painter->SetInput(model);
+  painter->SetReferenceImage(reference);
+  painter->SetOutputMode(itk::MeshToImageRasterizer<itk::Image<unsigned char, 3>>::OutputModeType::CellValue);
+  painter->SetCellArrayName("Stiffness");
+  text = dbm_test::ExceptionText([&] { painter->Update(); });
+  EXPECT_NE(text.find("'Stiffness' holds 2.5 at tetrahedron 5"), std::string::npos) << text;
+  model->GetCellArray("Stiffness")(5, 0) = 300.0;
+  text = dbm_test::ExceptionText([&] { painter->Update(); });
+  EXPECT_NE(text.find("holds 300 at tetrahedron 5, which the output pixel type cannot hold (values 0 to 255"),
+            std::string::npos)
+    << text;
+  model->GetCellArray("Stiffness")(5, 0) = 3.0;
+  EXPECT_NO_THROW(painter->Update());
+  unsigned int wrong = 0;
+  for (SizeValueType i = 0; i < 512; ++i)
+  {
+    const int id = signedIds->GetBufferPointer()[i];
+    wrong += painter->GetOutput()->GetBufferPointer()[i] != (id < 0 ? 0 : (id == 5 ? 3 : 2));
+  }
+  EXPECT_EQ(wrong, 0u);
+}

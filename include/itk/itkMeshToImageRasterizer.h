@@ -51,7 +51,9 @@ namespace itk
  * Threaded over the output region (DynamicThreadedGenerateData) and streamable: any requested region gives
  * exactly the voxels of the whole. A mesh partly or wholly outside the grid rasterizes what lies inside (wholly
  * outside: every voxel is OutsideValue, no error). Errors: no input, no cells, an inverted or zero-volume
- * tetrahedron or a non-finite coordinate (named), a non-positive spacing, a missing cell array.
+ * tetrahedron or a non-finite coordinate (named), a non-positive spacing, a missing cell array, and what the
+ * pixel type cannot hold: ids beyond its range, an OutsideValue that is also an id, cell values out of its
+ * range (or fractional, for an integer type), coverage into an integer type.
  *
  * \ingroup DeformableBiomechanicalModels
  */

@@ -131,6 +131,40 @@ MeshToImageRasterizer<TOutputImage>::BeforeThreadedGenerateData()
     for (SizeValueType c = 0; c < tets.size(); ++c)
     {
       m_CellValues[c] = array(c, m_CellArrayComponent);
+      // A value the pixel type cannot hold would be truncated or wrapped into another label.
+      const double value = m_CellValues[c];
+      if (!(value >= static_cast<double>(NumericTraits<PixelType>::NonpositiveMin()) &&
+            value <= static_cast<double>(NumericTraits<PixelType>::max())) ||
+          (NumericTraits<PixelType>::is_integer && value != std::floor(value)))
+      {
+        itkExceptionMacro("cell array '" << m_CellArrayName << "' holds " << value << " at tetrahedron " << c
+                                         << ", which the output pixel type cannot hold (values "
+                                         << static_cast<double>(NumericTraits<PixelType>::NonpositiveMin()) << " to "
+                                         << static_cast<double>(NumericTraits<PixelType>::max())
+                                         << (NumericTraits<PixelType>::is_integer ? ", integers" : "") << ")");
+      }
+    }
+  }
+  else if (m_OutputMode == OutputModeType::Coverage && NumericTraits<PixelType>::is_integer)
+  {
+    itkExceptionMacro("coverage is a fraction of each voxel (0 to 1) and needs a floating-point pixel type; this "
+                      "output's pixel type is an integer type");
+  }
+  else if (m_OutputMode == OutputModeType::TetrahedronId)
+  {
+    const double lastId = static_cast<double>(tets.size() - 1);
+    if (lastId > static_cast<double>(NumericTraits<PixelType>::max()))
+    {
+      itkExceptionMacro("the model has " << tets.size() << " tetrahedra, but the output pixel type holds ids up to "
+                                         << static_cast<double>(NumericTraits<PixelType>::max()));
+    }
+    const double outside = static_cast<double>(m_OutsideValue);
+    if (outside >= 0.0 && outside <= lastId && outside == std::floor(outside))
+    {
+      itkExceptionMacro("OutsideValue " << outside << " is also the id of tetrahedron " << outside
+                                        << "; use a signed pixel type (OutsideValue -1 by default) or an "
+                                           "OutsideValue outside 0.."
+                                        << lastId);
     }
   }
   const OutputImageType *                           output = this->GetOutput();
