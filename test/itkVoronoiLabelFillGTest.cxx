@@ -20,6 +20,7 @@
 
 #include "itkDanielssonDistanceMapImageFilter.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkImageSource.h"
 #include "itkStreamingImageFilter.h"
 
 #include <gtest/gtest.h>
@@ -292,4 +293,62 @@ TEST(VoronoiLabelFill, BadInputGivesClearErrors)
   filter->SetMaskImage(mask);
   text = dbm_test::ExceptionText([&] { filter->Update(); });
   EXPECT_NE(text.find("mask"), std::string::npos) << text;
+}
+
+// A source that announces an 8x8 grid but produces only its first four rows: the fill reads the seeds by
+// linear index over the whole grid, so it must refuse rather than read past the buffer. (A source-less image
+// cannot show this: ITK makes its largest region its buffer.)
+namespace
+{
+class HalfBufferedSource : public itk::ImageSource<LabelImage<2>>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(HalfBufferedSource);
+  using Self = HalfBufferedSource;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(HalfBufferedSource, ImageSource);
+
+protected:
+  HalfBufferedSource() = default;
+  void
+  GenerateOutputInformation() override
+  {
+    this->GetOutput()->SetLargestPossibleRegion(itk::ImageRegion<2>(itk::Size<2>{ { 8, 8 } }));
+  }
+  void
+  GenerateData() override
+  {
+    auto * output = this->GetOutput();
+    output->SetBufferedRegion(itk::ImageRegion<2>(itk::Size<2>{ { 8, 4 } }));
+    output->Allocate(true);
+    output->GetBufferPointer()[3] = 5;
+  }
+};
+} // namespace
+
+TEST(VoronoiLabelFill, AnInputBufferedOnlyInPartIsAnError)
+{
+  auto filter = itk::VoronoiLabelFill<LabelImage<2>>::New();
+  auto source = HalfBufferedSource::New(); // kept: an output does not own its source
+  filter->SetInput(source->GetOutput());
+  const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("holds the region"), std::string::npos) << text;
+  EXPECT_NE(text.find("not its whole grid"), std::string::npos) << text;
+
+  // The same seed with the whole grid in memory fills every voxel with its label.
+  auto whole = LabelImage<2>::New();
+  whole->SetRegions(itk::Size<2>{ { 8, 8 } });
+  whole->Allocate(true);
+  whole->GetBufferPointer()[3] = 5;
+  filter->SetInput(whole);
+  filter->Update();
+  unsigned int five = 0;
+  for (itk::SizeValueType i = 0; i < 64; ++i)
+  {
+    five += filter->GetOutput()->GetBufferPointer()[i] == 5;
+  }
+  EXPECT_EQ(five, 64u);
+  EXPECT_EQ(filter->GetOutput()->GetBufferedRegion(), whole->GetLargestPossibleRegion());
+  EXPECT_EQ(filter->GetDistanceMap()->GetBufferedRegion(), whole->GetLargestPossibleRegion());
 }

@@ -111,10 +111,22 @@ VoronoiLabelFill<TLabelImage, TMaskImage>::GenerateData()
   {
     itkExceptionMacro("the input label image is empty (size " << size << ")");
   }
+  // The seeds are read by linear index over the whole grid, which the requested region asks for; an input
+  // that was given with only part of its grid in memory (no source to regenerate it) cannot be filled.
+  if (input->GetBufferedRegion() != region)
+  {
+    itkExceptionMacro("the input label image holds the region " << input->GetBufferedRegion()
+                                                                << " in memory, not its whole grid " << region);
+  }
   if (mask != nullptr && mask->GetLargestPossibleRegion() != region)
   {
     itkExceptionMacro("the mask's region " << mask->GetLargestPossibleRegion() << " differs from the input's "
                                            << region);
+  }
+  if (mask != nullptr && !mask->GetBufferedRegion().IsInside(region))
+  {
+    itkExceptionMacro("the mask holds the region " << mask->GetBufferedRegion() << " in memory, not the whole grid "
+                                                   << region);
   }
   if (!(m_MaximumDistance >= 0.0))
   {
@@ -132,7 +144,7 @@ VoronoiLabelFill<TLabelImage, TMaskImage>::GenerateData()
   // the axes processed so far. 32-bit features halve the memory traffic of the strided passes.
   std::vector<FeatureType> feature(numberOfPixels, NoFeature);
   std::vector<double>      distance2(numberOfPixels, infinity);
-  const LabelType *        labels = input->GetBufferPointer(); // the whole input is buffered (see above)
+  const LabelType *        labels = input->GetBufferPointer(); // buffered region == region (checked above)
   {
     SizeValueType seeds = 0;
     for (SizeValueType i = 0; i < numberOfPixels; ++i)
@@ -256,10 +268,7 @@ VoronoiLabelFill<TLabelImage, TMaskImage>::GenerateData()
     progress.CompletedPixel();
   }
 
-  output->SetBufferedRegion(region);
-  output->Allocate();
-  distanceMap->SetBufferedRegion(region);
-  distanceMap->Allocate();
+  this->AllocateOutputs(); // both outputs' requested regions are the whole grid (EnlargeOutputRequestedRegion)
   const double                           maximum2 = m_MaximumDistance * m_MaximumDistance;
   ImageRegionIterator<LabelImageType>    ot(output, region);
   ImageRegionIterator<DistanceImageType> dt(distanceMap, region);
