@@ -86,12 +86,15 @@ void
 BM_Rasterizer_Module(benchmark::State & state)
 {
   auto grid = Grid(static_cast<int>(state.range(0)));
+  // One filter re-run, so that its output buffer is reused like the baselines' grid: a new 67 MB image per
+  // iteration would time this machine's page faults (first touch), not the rasterization.
+  auto rasterizer = itk::MeshToImageRasterizer<IdImageType>::New();
+  rasterizer->SetInput(Model());
+  rasterizer->SetReferenceImage(grid);
+  rasterizer->SetNumberOfWorkUnits(static_cast<unsigned int>(state.range(1)));
   for (auto _ : state)
   {
-    auto rasterizer = itk::MeshToImageRasterizer<IdImageType>::New();
-    rasterizer->SetInput(Model());
-    rasterizer->SetReferenceImage(grid);
-    rasterizer->SetNumberOfWorkUnits(static_cast<unsigned int>(state.range(1)));
+    rasterizer->Modified();
     rasterizer->Update();
     benchmark::DoNotOptimize(rasterizer->GetOutput()->GetBufferPointer());
   }
