@@ -174,45 +174,59 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
     const int n = static_cast<int>(std::floor(extent / m_ProfileStep));
     // Samples from s = -(n + k) h to (n + k) h: k extra on each side for the derivative, the inside offset and
     // the smoothing kernel.
-    const int           margin = 2 + static_cast<int>(std::ceil(m_InsideOffset / m_ProfileStep)) + kernelRadius;
-    const int           count = 2 * (n + margin) + 1;
+    const int margin = 2 + static_cast<int>(std::ceil(m_InsideOffset / m_ProfileStep)) + kernelRadius;
+    const int count = 2 * (n + margin) + 1;
+    // Samples are taken and smoothed only where the nearest-first scan below looks (lazily, memoised): it
+    // usually stops within a few samples of the vertex, so most of the profile is never needed. The values are
+    // the same as if the whole profile were computed first.
     std::vector<double> raw(count), profile(count);
-    std::vector<char>   rawValid(count, 0), valid(count, 0);
+    std::vector<char>   rawState(count, 0), profileState(count, 0); // 0: not yet computed, 1: valid, 2: invalid
     // The profile is a line: sampled in continuous-index space, one physical-to-index transform per vertex.
     using IndexType = ContinuousIndex<double, ImageType::ImageDimension>;
     const PointType first = positions[v] + normals[v] * (-(n + margin) * m_ProfileStep);
     const PointType second = first + normals[v] * m_ProfileStep;
     const IndexType start = m_Image->template TransformPhysicalPointToContinuousIndex<double>(first);
     const IndexType next = m_Image->template TransformPhysicalPointToContinuousIndex<double>(second);
-    for (int k = 0; k < count; ++k)
-    {
-      IndexType index;
-      for (unsigned int d = 0; d < ImageType::ImageDimension; ++d)
+    const auto      rawValid = [&](int k) {
+      if (rawState[k] == 0)
       {
-        index[d] = start[d] + k * (next[d] - start[d]);
+        IndexType index;
+        for (unsigned int d = 0; d < ImageType::ImageDimension; ++d)
+        {
+          index[d] = start[d] + k * (next[d] - start[d]);
+        }
+        rawState[k] = 2;
+        if (m_Interpolator->IsInsideBuffer(index))
+        {
+          raw[k] = m_Interpolator->EvaluateAtContinuousIndex(index);
+          rawState[k] = std::isfinite(raw[k]) ? 1 : 2;
+        }
       }
-      if (m_Interpolator->IsInsideBuffer(index))
-      {
-        raw[k] = m_Interpolator->EvaluateAtContinuousIndex(index);
-        rawValid[k] = std::isfinite(raw[k]);
-      }
-    }
+      return rawState[k] == 1;
+    };
     // Gaussian smoothing along the profile; a sample is valid when its whole window is.
-    for (int k = kernelRadius; k + kernelRadius < count; ++k)
-    {
-      double sum = 0.0;
-      bool   ok = true;
-      for (int j = -kernelRadius; j <= kernelRadius && ok; ++j)
+    const auto valid = [&](int k) {
+      if (profileState[k] == 0)
       {
-        ok = rawValid[k + j] != 0;
-        sum += kernel[j + kernelRadius] * raw[k + j];
+        profileState[k] = 2;
+        if (k >= kernelRadius && k + kernelRadius < count)
+        {
+          double sum = 0.0;
+          bool   ok = true;
+          for (int j = -kernelRadius; j <= kernelRadius && ok; ++j)
+          {
+            ok = rawValid(k + j);
+            sum += kernel[j + kernelRadius] * raw[k + j];
+          }
+          if (ok)
+          {
+            profile[k] = sum;
+            profileState[k] = 1;
+          }
+        }
       }
-      if (ok)
-      {
-        profile[k] = sum;
-        valid[k] = 1;
-      }
-    }
+      return profileState[k] == 1;
+    };
     const auto derivative = [&](int k) { return (profile[k + 1] - profile[k - 1]) / (2.0 * m_ProfileStep); };
     const int  insideSteps = static_cast<int>(std::lround(m_InsideOffset / m_ProfileStep));
     int        best = -1;
@@ -222,7 +236,7 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
       for (const int sign : { 1, -1 })
       {
         const int k = (n + margin) + sign * offset;
-        if (!valid[k - 2] || !valid[k - 1] || !valid[k] || !valid[k + 1] || !valid[k + 2] || !valid[k - insideSteps])
+        if (!valid(k - 2) || !valid(k - 1) || !valid(k) || !valid(k + 1) || !valid(k + 2) || !valid(k - insideSteps))
         {
           continue;
         }

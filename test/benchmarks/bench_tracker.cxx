@@ -18,9 +18,11 @@
 // TemporalMeshTracker (section 5): the 15-frame bright-blood phantom (256 x 256 x 18, Rician noise) tracked with
 // the 10,152-tet generic model, set up by CardiacMotionAnalyzer from the image alone, against the baseline of
 // fitting every frame independently from the generic model (the affine registration, then the same local fit,
-// the approach before tracking). Argument: the number of frames. Counters: seconds per frame, the sequence's
-// buffered megabytes after the run (the tracker streams one frame at a time from the source; the baseline holds
-// the whole 4D image), and the EF error against the phantom's exact volumes.
+// the approach before tracking). Arguments: the number of frames, and 0 for a sequence rendered before the timing
+// (the time is the fitting's alone) or 1 for one streamed from the phantom source (each frame rendered when
+// asked for, inside the timing; the tracker asks for each frame once per pass). Counters: seconds per frame, the
+// sequence's buffered megabytes after the run (streamed: one frame), and the EF error against the phantom's
+// exact volumes.
 
 #include "itkCardiacMotionAnalyzer.h"
 #include "itkCardiacPhantomImageSource.h"
@@ -73,6 +75,10 @@ BM_Tracker_Module(benchmark::State & state)
   {
     state.PauseTiming();
     auto source = Phantom(frames);
+    if (state.range(1) == 0)
+    {
+      source->Update(); // buffered: the time is the tracking's alone
+    }
     auto analyzer = AnalyzerType::New();
     analyzer->SetSequence(source->GetOutput());
     analyzer->Initialize();
@@ -100,7 +106,10 @@ BM_Tracker_IndependentFits(benchmark::State & state)
   {
     state.PauseTiming();
     auto source = Phantom(frames);
-    source->Update();
+    if (state.range(1) == 0)
+    {
+      source->Update();
+    }
     auto analyzer = AnalyzerType::New();
     analyzer->SetSequence(source->GetOutput());
     analyzer->Initialize();
@@ -135,7 +144,14 @@ BM_Tracker_IndependentFits(benchmark::State & state)
 }
 } // namespace
 
-BENCHMARK(BM_Tracker_Module)->Arg(15)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-BENCHMARK(BM_Tracker_IndependentFits)->Arg(15)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+// Arguments: frames, and whether the phantom is streamed (1: each frame rendered when the stage asks for it,
+// inside the timing, and only one frame buffered at a time) or rendered whole before the timing (0).
+BENCHMARK(BM_Tracker_Module)->Args({ 15, 0 })->Args({ 15, 1 })->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Tracker_IndependentFits)
+  ->Args({ 15, 0 })
+  ->Args({ 15, 1 })
+  ->Unit(benchmark::kSecond)
+  ->Iterations(1)
+  ->UseRealTime();
 
 BENCHMARK_MAIN();
