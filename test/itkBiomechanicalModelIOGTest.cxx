@@ -23,6 +23,7 @@
 #include "itkImageFileWriter.h"
 #include "itkMeshFileReader.h"
 #include "itkMeshFileWriter.h"
+#include "itkNiftiImageIOFactory.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkVTKUnstructuredGridMeshIO.h"
 #include "itkVTKUnstructuredGridMeshIOFactory.h"
@@ -521,6 +522,8 @@ TEST(VTKUnstructuredGridMeshIO, CanReadOnlyUnstructuredGrids)
 // checks see both, and a header that declares 4 GB of pixels is refused before anything is allocated.
 TEST(ImageFileIntegrity, CutShortFilesAndFailedWritesAreErrors)
 {
+  // Inside ITK's tree a GoogleTest driver gets no IO factories (ITK's own test drivers register them).
+  itk::NiftiImageIOFactory::RegisterOneFactory();
   using ImageType = itk::Image<float, 3>;
   auto                image = ImageType::New();
   ImageType::SizeType size;
