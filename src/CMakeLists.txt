@@ -17,6 +17,15 @@ set(DeformableBiomechanicalModels_SRCS
   itkBiomechanicalModelSeriesWriter.cxx
   itkVTKUnstructuredGridMeshIO.cxx
   itkVTKUnstructuredGridMeshIOFactory.cxx
+  itkMeshToImageRasterizer.cxx
+  itkCardiacPhantomImageSource.cxx
+  itkImageToTetrahedronDataFilter.cxx
+  itkSymmetricAffineICPRegistration.cxx
+  itkTensorMassDeformableMeshFilter.cxx
+  itkTemporalMeshTracker.cxx
+  itkLeftVentricleInitializer.cxx
+  itkPointSetTransformEstimation.cxx
+  itkBoundaryPointSearch.cxx
   )
 
 if(NOT DBM_STANDALONE)

@@ -282,6 +282,22 @@ LeftVentricleModelSource::PrintSelf(std::ostream & os, Indent indent) const
      << m_NumberOfTransmuralLayers << std::endl;
   os << indent << "Helix angles (endo, epi): " << m_EndocardialHelixAngle << ", " << m_EpicardialHelixAngle
      << std::endl;
-  os << indent << "Zoning: " << (m_Zoning == ZoningType::AHA17 ? "AHA17" : "Levels") << std::endl;
+  os << indent << "Zoning: " << m_Zoning << std::endl;
+}
+
+std::ostream &
+operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Zoning value)
+{
+  return out << [value] {
+    switch (value)
+    {
+      case LeftVentricleModelSourceEnums::Zoning::AHA17:
+        return "itk::LeftVentricleModelSourceEnums::Zoning::AHA17";
+      case LeftVentricleModelSourceEnums::Zoning::Levels:
+        return "itk::LeftVentricleModelSourceEnums::Zoning::Levels";
+      default:
+        return "INVALID VALUE FOR itk::LeftVentricleModelSourceEnums::Zoning";
+    }
+  }();
 }
 } // namespace itk

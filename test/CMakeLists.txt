@@ -21,6 +21,7 @@ set(DBM_GTESTS
   itkCineImageSeriesReaderGTest.cxx
   itkLeftVentricleInitializerGTest.cxx
   itkCardiacMotionAnalyzerGTest.cxx
+  itkBasicObjectMethodsGTest.cxx
   )
 
 # Developers' own experiments: extra test sources built into the same driver (not part of the suite).

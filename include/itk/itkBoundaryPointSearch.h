@@ -18,16 +18,38 @@
 #ifndef itkBoundaryPointSearch_h
 #define itkBoundaryPointSearch_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkObject.h"
 #include "itkTetrahedralMeshTopology.h"
 
 #include <map>
+#include <ostream>
 #include <vector>
 
 namespace itk
 {
+/** \class BoundaryPointSearchEnums
+ * \brief The enumerations of BoundaryPointSearch, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class BoundaryPointSearchEnums
+{
+public:
+  enum class SurfaceClass : unsigned int
+  {
+    EndocardiumLV = 0,
+    EndocardiumRV = 1,
+    Epicardium = 2,
+    Base = 3,
+    Untagged = 4
+  };
+};
+/** Prints the enumerator as itk::BoundaryPointSearchEnums::SurfaceClass::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const BoundaryPointSearchEnums::SurfaceClass value);
+
 /** \class BoundaryPointSearch
  * \brief For each surface vertex of a model, the matched image boundary point along the vertex normal
  * (Sermesant et al. 2003, sections 3.1 and 3.3.2), shared by SymmetricAffineICPRegistration and
@@ -73,14 +95,7 @@ public:
   using PointType = BiomechanicalModel::PointType;
   using VectorType = Vector<double, 3>;
 
-  enum class SurfaceClass : unsigned int
-  {
-    EndocardiumLV = 0,
-    EndocardiumRV = 1,
-    Epicardium = 2,
-    Base = 3,
-    Untagged = 4
-  };
+  using SurfaceClass = BoundaryPointSearchEnums::SurfaceClass;
   static constexpr unsigned int NumberOfSurfaceClasses = 5;
 
   struct SurfaceParameters

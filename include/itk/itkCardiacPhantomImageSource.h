@@ -18,13 +18,52 @@
 #ifndef itkCardiacPhantomImageSource_h
 #define itkCardiacPhantomImageSource_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkCardiacPhantom.h"
 #include "itkImageSource.h"
 
 #include <array>
+#include <ostream>
 
 namespace itk
 {
+/** \class CardiacPhantomImageSourceEnums
+ * \brief The enumerations of CardiacPhantomImageSource, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class CardiacPhantomImageSourceEnums
+{
+public:
+  enum class Modality
+  {
+    BrightBloodMR,
+    BlackBloodMR,
+    SPECT,
+    TissueLabels
+  };
+  enum class GridPreset
+  {
+    SPECT64,
+    BlackBlood256x256x9,
+    BFFE256x256x18
+  };
+  enum class Noise
+  {
+    None,
+    Gaussian,
+    Rician
+  };
+};
+/** Prints the enumerator as itk::CardiacPhantomImageSourceEnums::Modality::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const CardiacPhantomImageSourceEnums::Modality value);
+/** Prints the enumerator as itk::CardiacPhantomImageSourceEnums::GridPreset::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const CardiacPhantomImageSourceEnums::GridPreset value);
+/** Prints the enumerator as itk::CardiacPhantomImageSourceEnums::Noise::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const CardiacPhantomImageSourceEnums::Noise value);
+
 /** \class CardiacPhantomImageSource
  * \brief Renders a CardiacPhantom into a 3D frame (TOutputImage of dimension 3, at Phase) or a 4D sequence
  * (dimension 4: NumberOfFrames frames evenly spaced over the cycle, time spacing CycleDuration / frames ms),
@@ -73,25 +112,9 @@ public:
   using PointType3 = Point<double, 3>;
   using DirectionType3 = Matrix<double, 3, 3>;
 
-  enum class ModalityType
-  {
-    BrightBloodMR,
-    BlackBloodMR,
-    SPECT,
-    TissueLabels
-  };
-  enum class GridPresetType
-  {
-    SPECT64,
-    BlackBlood256x256x9,
-    BFFE256x256x18
-  };
-  enum class NoiseType
-  {
-    None,
-    Gaussian,
-    Rician
-  };
+  using ModalityType = CardiacPhantomImageSourceEnums::Modality;
+  using GridPresetType = CardiacPhantomImageSourceEnums::GridPreset;
+  using NoiseType = CardiacPhantomImageSourceEnums::Noise;
 
   /** The phantom rendered (a default one is created; modify it or set another). */
   itkSetObjectMacro(Phantom, CardiacPhantom);

@@ -318,13 +318,12 @@ void
 CardiacPhantomImageSource<TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "Modality: " << static_cast<int>(m_Modality) << std::endl;
+  os << indent << "Modality: " << m_Modality << std::endl;
   os << indent << "Size: " << m_Size << ", Spacing: " << m_Spacing << ", Origin: " << m_Origin << std::endl;
   os << indent << "Direction: " << m_Direction << std::endl;
   os << indent << "Phase: " << m_Phase << ", NumberOfFrames: " << m_NumberOfFrames << std::endl;
-  os << indent << "Supersampling: " << m_Supersampling << ", Noise: " << static_cast<int>(m_Noise)
-     << ", SNR: " << m_SignalToNoiseRatio << ", ShadingAmplitude: " << m_ShadingAmplitude << ", Seed: " << m_Seed
-     << std::endl;
+  os << indent << "Supersampling: " << m_Supersampling << ", Noise: " << m_Noise << ", SNR: " << m_SignalToNoiseRatio
+     << ", ShadingAmplitude: " << m_ShadingAmplitude << ", Seed: " << m_Seed << std::endl;
   m_Phantom->Print(os, indent.GetNextIndent());
 }
 } // namespace itk

@@ -18,12 +18,38 @@
 #ifndef itkImageToTetrahedronDataFilter_h
 #define itkImageToTetrahedronDataFilter_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkContinuousIndex.h"
 #include "itkMeshToMeshFilter.h"
 
+#include <ostream>
+
 namespace itk
 {
+/** \class ImageToTetrahedronDataFilterEnums
+ * \brief The enumerations of ImageToTetrahedronDataFilter, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class ImageToTetrahedronDataFilterEnums
+{
+public:
+  enum class Statistic
+  {
+    Mean,
+    Median,
+    MajorityLabel,
+    Count,
+    PrincipalDirection,
+    VertexLinear,
+    VertexNearest
+  };
+};
+/** Prints the enumerator as itk::ImageToTetrahedronDataFilterEnums::Statistic::Name (as ITK prints its enumerations).
+ */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const ImageToTetrahedronDataFilterEnums::Statistic value);
+
 /** \class ImageToTetrahedronDataFilter
  * \brief Image-to-mesh information assignment (Sermesant et al. 2003, section 4 and 4.1.2-4.1.3): reads an
  * image into a new per-tetrahedron or per-vertex array of the model.
@@ -74,16 +100,7 @@ public:
   using PixelType = typename TImage::PixelType;
   using ModelType = BiomechanicalModel;
 
-  enum class StatisticType
-  {
-    Mean,
-    Median,
-    MajorityLabel,
-    Count,
-    PrincipalDirection,
-    VertexLinear,
-    VertexNearest
-  };
+  using StatisticType = ImageToTetrahedronDataFilterEnums::Statistic;
 
   itkSetInputMacro(Image, ImageType);
   itkGetInputMacro(Image, ImageType);

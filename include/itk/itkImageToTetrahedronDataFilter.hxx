@@ -391,7 +391,7 @@ void
 ImageToTetrahedronDataFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "Statistic: " << static_cast<int>(m_Statistic) << std::endl;
+  os << indent << "Statistic: " << m_Statistic << std::endl;
   os << indent << "VolumeWeighted: " << m_VolumeWeighted << std::endl;
   os << indent << "OutputArrayName: " << this->GetEffectiveOutputArrayName() << std::endl;
 }

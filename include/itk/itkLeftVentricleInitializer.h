@@ -18,6 +18,7 @@
 #ifndef itkLeftVentricleInitializer_h
 #define itkLeftVentricleInitializer_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkAffineTransform.h"
 #include "itkBiomechanicalModel.h"
 #include "itkBoundaryPointSearch.h"
@@ -25,10 +26,29 @@
 #include "itkLeftVentricleModelSource.h"
 #include "itkObject.h"
 
+#include <ostream>
 #include <vector>
 
 namespace itk
 {
+/** \class LeftVentricleInitializerEnums
+ * \brief The enumerations of LeftVentricleInitializer, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class LeftVentricleInitializerEnums
+{
+public:
+  enum class Modality
+  {
+    BrightBloodMR,
+    BlackBloodMR,
+    SPECT
+  };
+};
+/** Prints the enumerator as itk::LeftVentricleInitializerEnums::Modality::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const LeftVentricleInitializerEnums::Modality value);
+
 /** \class LeftVentricleInitializer
  * \brief Finds the left ventricle in a 4D cardiac sequence and sets up the fit of the generic model, with no
  * user input: the "initial alignment ... given by the correspondence of the image and model axes and a rough
@@ -89,12 +109,7 @@ public:
   using VectorType = Vector<double, 3>;
   using TransformType = AffineTransform<double, 3>;
 
-  enum class ModalityType
-  {
-    BrightBloodMR,
-    BlackBloodMR,
-    SPECT
-  };
+  using ModalityType = LeftVentricleInitializerEnums::Modality;
 
   void
   SetSequence(const SequenceType * sequence)

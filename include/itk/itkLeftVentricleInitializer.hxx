@@ -1555,11 +1555,7 @@ void
 LeftVentricleInitializer<TSequence>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "Modality: "
-     << (m_Modality == ModalityType::BrightBloodMR
-           ? "BrightBloodMR"
-           : (m_Modality == ModalityType::BlackBloodMR ? "BlackBloodMR" : "SPECT"))
-     << std::endl;
+  os << indent << "Modality: " << m_Modality << std::endl;
   if (!m_Computed)
   {
     os << indent << "(not computed)" << std::endl;

@@ -22,8 +22,27 @@
 #include "itkBiomechanicalModel.h"
 #include "itkMeshSource.h"
 
+#include <ostream>
+
 namespace itk
 {
+/** \class LeftVentricleModelSourceEnums
+ * \brief The enumerations of LeftVentricleModelSource, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class LeftVentricleModelSourceEnums
+{
+public:
+  enum class Zoning
+  {
+    AHA17,
+    Levels
+  };
+};
+/** Prints the enumerator as itk::LeftVentricleModelSourceEnums::Zoning::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Zoning value);
+
 /** \class LeftVentricleModelSource
  * \brief Generic tetrahedral model of the left-ventricular myocardium on the truncated prolate ellipsoid of
  * Land et al. 2015 (Proc. R. Soc. A 471:20150641), scaled to human size: the "raw model" that Sermesant et
@@ -69,11 +88,7 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(LeftVentricleModelSource, MeshSource);
 
-  enum class ZoningType
-  {
-    AHA17,
-    Levels
-  };
+  using ZoningType = LeftVentricleModelSourceEnums::Zoning;
 
   itkSetMacro(EndocardialShortRadius, double);
   itkGetConstMacro(EndocardialShortRadius, double);

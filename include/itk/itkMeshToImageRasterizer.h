@@ -18,12 +18,33 @@
 #ifndef itkMeshToImageRasterizer_h
 #define itkMeshToImageRasterizer_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkImageSource.h"
 #include "itkTetrahedronRasterization.h"
 
+#include <ostream>
+
 namespace itk
 {
+/** \class MeshToImageRasterizerEnums
+ * \brief The enumerations of MeshToImageRasterizer, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class MeshToImageRasterizerEnums
+{
+public:
+  enum class OutputMode
+  {
+    TetrahedronId,
+    CellValue,
+    Coverage
+  };
+};
+/** Prints the enumerator as itk::MeshToImageRasterizerEnums::OutputMode::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const MeshToImageRasterizerEnums::OutputMode value);
+
 /** \class MeshToImageRasterizer
  * \brief Rasterizes a tetrahedral BiomechanicalModel onto an image grid: for every voxel, the tetrahedron
  * that contains its centre (Sermesant et al. 2003, section 4), or a value stored in the model painted into
@@ -81,12 +102,7 @@ public:
   using DirectionType = typename TOutputImage::DirectionType;
   using ModelType = BiomechanicalModel;
 
-  enum class OutputModeType
-  {
-    TetrahedronId,
-    CellValue,
-    Coverage
-  };
+  using OutputModeType = MeshToImageRasterizerEnums::OutputMode;
 
   using Superclass::SetInput;
   void

@@ -286,7 +286,7 @@ void
 MeshToImageRasterizer<TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "OutputMode: " << static_cast<int>(m_OutputMode) << std::endl;
+  os << indent << "OutputMode: " << m_OutputMode << std::endl;
   os << indent << "CellArrayName: " << m_CellArrayName << " [" << m_CellArrayComponent << "]" << std::endl;
   os << indent << "OutsideValue: " << static_cast<typename NumericTraits<PixelType>::PrintType>(m_OutsideValue)
      << std::endl;

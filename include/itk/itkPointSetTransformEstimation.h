@@ -18,15 +18,34 @@
 #ifndef itkPointSetTransformEstimation_h
 #define itkPointSetTransformEstimation_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkMacro.h"
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
 
 #include <cmath>
+#include <ostream>
 #include <vector>
 
 namespace itk
 {
+/** \class PointSetTransformEstimationEnums
+ * \brief The enumerations of PointSetTransformEstimation, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class PointSetTransformEstimationEnums
+{
+public:
+  enum class Criterion
+  {
+    LeastSquares,
+    Symmetric
+  };
+};
+/** Prints the enumerator as itk::PointSetTransformEstimationEnums::Criterion::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const PointSetTransformEstimationEnums::Criterion value);
+
 /** \class PointSetTransformEstimation
  * \brief Closed-form estimation of the transform x -> A x + t that maps matched model points m_i onto image
  * points d_i (weights w_i): the estimators of the ICP loop of Sermesant et al. 2003, section 3.2.
@@ -60,11 +79,7 @@ public:
     Vector3 t{ Vector3::Zero() };
   };
 
-  enum class CriterionType
-  {
-    LeastSquares,
-    Symmetric
-  };
+  using CriterionType = PointSetTransformEstimationEnums::Criterion;
 
   static Result
   Rigid(const std::vector<Vector3> & m, const std::vector<Vector3> & d, const std::vector<double> & w)

@@ -18,6 +18,7 @@
 #ifndef itkSymmetricAffineICPRegistration_h
 #define itkSymmetricAffineICPRegistration_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkAffineTransform.h"
 #include "itkBiomechanicalModel.h"
 #include "itkBoundaryPointSearch.h"
@@ -25,8 +26,28 @@
 #include "itkPointSetTransformEstimation.h"
 #include "itkProcessObject.h"
 
+#include <ostream>
+
 namespace itk
 {
+/** \class SymmetricAffineICPRegistrationEnums
+ * \brief The enumerations of SymmetricAffineICPRegistration, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class SymmetricAffineICPRegistrationEnums
+{
+public:
+  enum class Stage
+  {
+    Rigid = 0,
+    Similarity = 1,
+    Affine = 2
+  };
+};
+/** Prints the enumerator as itk::SymmetricAffineICPRegistrationEnums::Stage::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const SymmetricAffineICPRegistrationEnums::Stage value);
+
 /** \class SymmetricAffineICPRegistration
  * \brief Global registration of a model to an image (Sermesant et al. 2003, section 3.2): an Iterative Closest
  * Point loop in which each surface vertex is matched to the boundary point found along its normal
@@ -75,12 +96,7 @@ public:
   using CriterionType = PointSetTransformEstimation::CriterionType;
   using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
 
-  enum class StageType
-  {
-    Rigid = 0,
-    Similarity = 1,
-    Affine = 2
-  };
+  using StageType = SymmetricAffineICPRegistrationEnums::Stage;
 
   using Superclass::SetInput;
   void

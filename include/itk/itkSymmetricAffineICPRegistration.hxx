@@ -358,9 +358,8 @@ void
 SymmetricAffineICPRegistration<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "Criterion: " << (m_Criterion == CriterionType::Symmetric ? "Symmetric" : "LeastSquares")
-     << std::endl;
-  os << indent << "FinalStage: " << static_cast<int>(m_FinalStage) << std::endl;
+  os << indent << "Criterion: " << m_Criterion << std::endl;
+  os << indent << "FinalStage: " << m_FinalStage << std::endl;
   os << indent << "MaximumIterationsPerStage: " << m_MaximumIterationsPerStage << std::endl;
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "

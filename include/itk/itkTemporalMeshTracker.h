@@ -18,16 +18,44 @@
 #ifndef itkTemporalMeshTracker_h
 #define itkTemporalMeshTracker_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkImage.h"
 #include "itkProcessObject.h"
 #include "itkSymmetricAffineICPRegistration.h"
 #include "itkTensorMassDeformableMeshFilter.h"
 
+#include <ostream>
 #include <vector>
 
 namespace itk
 {
+/** \class TemporalMeshTrackerEnums
+ * \brief The enumerations of TemporalMeshTracker, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class TemporalMeshTrackerEnums
+{
+public:
+  enum class RestShapeMode
+  {
+    PreviousFrame,
+    StartFrame
+  };
+  enum class Pass
+  {
+    StartFrameFit,
+    Forward,
+    Backward
+  };
+};
+/** Prints the enumerator as itk::TemporalMeshTrackerEnums::RestShapeMode::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const TemporalMeshTrackerEnums::RestShapeMode value);
+/** Prints the enumerator as itk::TemporalMeshTrackerEnums::Pass::Name (as ITK prints its enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+                                            operator<<(std::ostream & out, const TemporalMeshTrackerEnums::Pass value);
+
 /** \class TemporalMeshTracker
  * \brief Tracks a biomechanical model through a 4D sequence (Sermesant et al. 2003, section 5): the model
  * fitted to one frame is the rest shape and the starting position of the fit to the next.
@@ -87,17 +115,8 @@ public:
   using TransformType = typename RegistrationType::TransformType;
   using DataObjectPointerArraySizeType = ProcessObject::DataObjectPointerArraySizeType;
 
-  enum class RestShapeModeType
-  {
-    PreviousFrame,
-    StartFrame
-  };
-  enum class PassType
-  {
-    StartFrameFit,
-    Forward,
-    Backward
-  };
+  using RestShapeModeType = TemporalMeshTrackerEnums::RestShapeMode;
+  using PassType = TemporalMeshTrackerEnums::Pass;
 
   using Superclass::SetInput;
   void

@@ -405,9 +405,7 @@ TemporalMeshTracker<TImage4D>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "StartFrame: " << m_StartFrame << std::endl;
-  os << indent
-     << "RestShapeMode: " << (m_RestShapeMode == RestShapeModeType::PreviousFrame ? "PreviousFrame" : "StartFrame")
-     << std::endl;
+  os << indent << "RestShapeMode: " << m_RestShapeMode << std::endl;
   os << indent << "GlobalRegistration: " << m_GlobalRegistration << std::endl;
   os << indent << "BidirectionalTracking: " << m_BidirectionalTracking << std::endl;
   os << indent << "InitialTransform: " << (m_InitialTransform ? "set" : "none") << std::endl;

@@ -18,15 +18,35 @@
 #ifndef itkTensorMassDeformableMeshFilter_h
 #define itkTensorMassDeformableMeshFilter_h
 
+#include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkBoundaryPointSearch.h"
 #include "itkMeshToMeshFilter.h"
 #include "itkTensorMassStiffness.h"
 
 #include <map>
+#include <ostream>
 
 namespace itk
 {
+/** \class TensorMassDeformableMeshFilterEnums
+ * \brief The enumerations of TensorMassDeformableMeshFilter, outside the class template so that they print by name.
+ * \ingroup DeformableBiomechanicalModels
+ */
+class TensorMassDeformableMeshFilterEnums
+{
+public:
+  enum class SolverMode
+  {
+    Explicit,
+    Static
+  };
+};
+/** Prints the enumerator as itk::TensorMassDeformableMeshFilterEnums::SolverMode::Name (as ITK prints its
+ * enumerations). */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const TensorMassDeformableMeshFilterEnums::SolverMode value);
+
 /** \class TensorMassDeformableMeshFilter
  * \brief Local deformation of a biomechanical model in an image (Sermesant et al. 2003, section 3.3): the
  * model evolves under its internal energy, linear elasticity as tensor-mass blocks (TensorMassStiffness,
@@ -95,11 +115,7 @@ public:
   using Material = TensorMassStiffness::Material;
   using Vector3 = TensorMassStiffness::Vector3;
 
-  enum class SolverModeType
-  {
-    Explicit,
-    Static
-  };
+  using SolverModeType = TensorMassDeformableMeshFilterEnums::SolverMode;
   struct RegionScale
   {
     double Internal{ 1.0 };

@@ -599,7 +599,7 @@ void
 TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "SolverMode: " << (m_SolverMode == SolverModeType::Static ? "Static" : "Explicit") << std::endl;
+  os << indent << "SolverMode: " << m_SolverMode << std::endl;
   os << indent << "Preconditioning: " << m_Preconditioning << ", Density: " << m_Density << ", Damping: " << m_Damping
      << ", TimeStep: " << m_TimeStep << std::endl;
   os << indent << "ExternalWeight: " << m_ExternalWeight << ", FinalExtentScale: " << m_FinalExtentScale << std::endl;

@@ -1,0 +1,39 @@
+/*=========================================================================
+ *
+ *  Copyright NumFOCUS
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *  Unless required by applicable law or agreed to in writing, software
+ *  distributed under the License is distributed on an "AS IS" BASIS,
+ *  WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ *  See the License for the specific language governing permissions and
+ *  limitations under the License.
+ *
+ *=========================================================================*/
+#include "itkSymmetricAffineICPRegistration.h"
+
+namespace itk
+{
+std::ostream &
+operator<<(std::ostream & out, const SymmetricAffineICPRegistrationEnums::Stage value)
+{
+  return out << [value] {
+    switch (value)
+    {
+      case SymmetricAffineICPRegistrationEnums::Stage::Rigid:
+        return "itk::SymmetricAffineICPRegistrationEnums::Stage::Rigid";
+      case SymmetricAffineICPRegistrationEnums::Stage::Similarity:
+        return "itk::SymmetricAffineICPRegistrationEnums::Stage::Similarity";
+      case SymmetricAffineICPRegistrationEnums::Stage::Affine:
+        return "itk::SymmetricAffineICPRegistrationEnums::Stage::Affine";
+      default:
+        return "INVALID VALUE FOR itk::SymmetricAffineICPRegistrationEnums::Stage";
+    }
+  }();
+}
+} // namespace itk
