@@ -91,7 +91,10 @@ run_tests external "$ext" || status=1
 
 # 2. In ITK's tree: the module's files (not its build trees or history) in Modules/External.
 mkdir -p "$in_tree"
-tar -C "$module_dir" --exclude='./build*' --exclude=./.git --exclude=./itk-check -cf - . | tar -C "$in_tree" -xf -
+# --touch: the copies are newer than any object of an earlier run, so every file of the module is rebuilt (with
+# the sources' own times, an object compiled from an older copy after a source was edited looked up to date,
+# and the linker kept its stale template instantiations).
+tar -C "$module_dir" --exclude='./build*' --exclude=./.git --exclude=./itk-check -cf - . | tar -C "$in_tree" --touch -xf -
 # Testing on for the module's tests; only the module's targets are built (ITK's libraries are up to date).
 cmake -S "$itk_src" -B "$itk_build" "${itk_args[@]}" -DBUILD_TESTING=ON -DModule_DeformableBiomechanicalModels=ON "${data_args[@]}" \
   >"$work/in-tree-configure.log" 2>&1 || fail "configuring ITK with the module" "$work/in-tree-configure.log"
