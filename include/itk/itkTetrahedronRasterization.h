@@ -60,7 +60,7 @@ public:
 
   /** A signed 128-bit integer in portable C++: two's complement in two 64-bit limbs, arithmetic modulo 2^128,
    * hence exact whenever the true result fits, which the coordinate bound below guarantees for the face
-   * predicates. It replaces the compiler extension __int128, which MSVC lacks; the predicates run only for
+   * predicates. It replaces a compiler-specific 128-bit type that MSVC lacks; the predicates run only for
    * the rare centres within rounding of a face, so its speed does not matter. */
   struct Int128
   {
