@@ -21,12 +21,14 @@
 // Small fixtures shared by the test files: known meshes and scratch paths.
 
 #include "itkCommand.h"
+#include "itkProcessObject.h"
 #include "itkBiomechanicalModel.h"
 #include "itkTetrahedronGeometry.h"
 
 #include "itksys/SystemTools.hxx"
 
 #include <string>
+#include <vector>
 
 namespace dbm_test
 {
@@ -142,6 +144,50 @@ private:
   unsigned int                m_Runs = 0;
   itk::CStyleCommand::Pointer m_Command;
 };
+
+/** The progress of a process object at each of its ProgressEvents. */
+class ProgressRecorder
+{
+public:
+  explicit ProgressRecorder(itk::ProcessObject * object)
+    : m_Command(itk::CStyleCommand::New())
+  {
+    m_Command->SetClientData(&m_Values);
+    m_Command->SetCallback([](itk::Object * caller, const itk::EventObject &, void * values) {
+      static_cast<std::vector<float> *>(values)->push_back(static_cast<itk::ProcessObject *>(caller)->GetProgress());
+    });
+    object->AddObserver(itk::ProgressEvent(), m_Command);
+  }
+  ProgressRecorder(const ProgressRecorder &) = delete; // the command holds the vector's address
+  ProgressRecorder &
+  operator=(const ProgressRecorder &) = delete;
+
+  const std::vector<float> &
+  Values() const
+  {
+    return m_Values;
+  }
+
+private:
+  std::vector<float>          m_Values;
+  itk::CStyleCommand::Pointer m_Command;
+};
+
+/** Description of the ProcessAborted that f throws, or "" when f completes (any other exception propagates). */
+template <typename F>
+std::string
+AbortDescription(F && f)
+{
+  try
+  {
+    f();
+  }
+  catch (const itk::ProcessAborted & e)
+  {
+    return e.GetDescription();
+  }
+  return "";
+}
 
 /** Text of an exception thrown by f, or "" when none is thrown. */
 template <typename F>

@@ -152,7 +152,8 @@ TEST(LeftVentricleModelSource, BasicObjectMethods)
 TEST(MeshToImageRasterizer, BasicObjectMethods)
 {
   auto object = itk::MeshToImageRasterizer<itk::Image<int, 3>>::New();
-  DBM_EXERCISE(object, MeshToImageRasterizer, ImageSource, "OutputMode", "CellArrayName", "OutsideValue");
+  DBM_EXERCISE(
+    object, MeshToImageRasterizer, ImageSource, "OutputMode", "CellArrayName", "OutsideValue", "ReferenceImage");
 }
 
 TEST(MyocardialStrainFilter, BasicObjectMethods)
@@ -166,11 +167,12 @@ TEST(SymmetricAffineICPRegistration, BasicObjectMethods)
   auto object = itk::SymmetricAffineICPRegistration<ImageType>::New();
   DBM_EXERCISE(object,
                SymmetricAffineICPRegistration,
-               ProcessObject,
+               MeshToMeshFilter,
                "Criterion",
                "FinalStage",
                "MaximumIterationsPerStage",
-               "ConvergenceTolerance");
+               "ConvergenceTolerance",
+               "InitialTransform");
 }
 
 TEST(TemporalMeshTracker, BasicObjectMethods)

@@ -401,10 +401,9 @@ TEST(ModelImageOverlap, AModelOutsideTheImageOrAnAllNaNImageIsAnError)
   filter->SetInput(model);
   filter->SetImage(image);
   EXPECT_NE(dbm_test::ExceptionText([&] { filter->Update(); }).find("lies entirely outside"), std::string::npos);
-  auto search = itk::BoundaryPointSearch<ImageType>::New();
-  search->SetImage(image);
+  auto                               search = itk::BoundaryPointSearch<ImageType>::New();
   const itk::TetrahedralMeshTopology topology(model->GetTetrahedra(), model->GetNumberOfPoints());
-  search->SetModel(model, topology);
+  const auto                         target = search->Bind(image, model, topology);
   std::vector<itk::BoundaryPointSearch<ImageType>::PointType>  positions(model->GetNumberOfPoints());
   std::vector<itk::BoundaryPointSearch<ImageType>::VectorType> normals(model->GetNumberOfPoints());
   for (unsigned int v = 0; v < positions.size(); ++v)
@@ -413,23 +412,24 @@ TEST(ModelImageOverlap, AModelOutsideTheImageOrAnAllNaNImageIsAnError)
     normals[v].Fill(0.0);
     normals[v][0] = 1.0;
   }
-  EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(positions, normals); }).find("lies entirely outside"),
+  EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(target, positions, normals); }).find("lies entirely outside"),
             std::string::npos);
   // Moved into the image (as an initial transform does), the same model searches.
   for (auto & p : positions)
   {
     p[0] += 5.0;
   }
-  EXPECT_NO_THROW(search->Search(positions, normals));
+  EXPECT_NO_THROW(search->Search(target, positions, normals));
 
   // An image of NaN only; one finite pixel is enough to search.
   auto nan = Fill<ImageType>(5.0, [](const ImageType::PointType &) { return std::nanf(""); });
-  EXPECT_NE(dbm_test::ExceptionText([&] { search->SetImage(nan); }).find("no finite value (all 10648 pixels"),
-            std::string::npos);
+  EXPECT_NE(
+    dbm_test::ExceptionText([&] { search->Bind(nan, model, topology); }).find("no finite value (all 10648 pixels"),
+    std::string::npos);
   filter->SetImage(nan);
   EXPECT_NE(dbm_test::ExceptionText([&] { filter->Update(); }).find("no finite value"), std::string::npos);
   ImageType::IndexType corner;
   corner.Fill(0);
   nan->SetPixel(corner, 1.0f);
-  EXPECT_NO_THROW(search->SetImage(nan));
+  EXPECT_NO_THROW(search->Bind(nan, model, topology));
 }

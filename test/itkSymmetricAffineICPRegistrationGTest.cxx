@@ -31,6 +31,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -99,9 +100,8 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
   const auto                         positions = itk::TetrahedralMeshTopology::GetPositions(model);
   const auto                         normals = topology.ComputeVertexNormals(positions);
   auto                               search = SearchType::New();
-  search->SetImage(image);
-  search->SetModel(model, topology);
-  SearchType::SurfaceParameters p;
+  auto                               target = search->Bind(image, model, topology);
+  SearchType::SurfaceParameters      p;
   p.Extent = 8.0;
   p.GradientSign = +1;
   p.InsideMinimum = 50;
@@ -114,11 +114,11 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
       onFace += std::abs(std::abs(positions[v][d]) - 15.0) < 1e-9;
     return onFace == 1;
   };
-  auto         matches = search->Search(positions, normals);
+  auto         matches = search->Search(target, positions, normals);
   unsigned int checked = 0;
   for (itk::SizeValueType s = 0; s < matches.size(); ++s)
   {
-    const auto v = search->GetSurfaceVertices()[s];
+    const auto v = target.SurfaceVertices[s];
     if (!faceCentre(v))
       continue;
     ASSERT_TRUE(matches[s].Found) << "vertex " << v;
@@ -140,10 +140,10 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
       q.Extent = 2.0;
     search->SetSurfaceParameters(Surface::Epicardium, q);
     search->SetRegionParameters(0, SearchType::RegionParameters{ variant == 3 ? 0.0 : 1.0, 1.0 });
-    matches = search->Search(positions, normals);
+    matches = search->Search(target, positions, normals);
     unsigned int found = 0;
     for (itk::SizeValueType s = 0; s < matches.size(); ++s)
-      found += matches[s].Found && faceCentre(search->GetSurfaceVertices()[s]);
+      found += matches[s].Found && faceCentre(target.SurfaceVertices[s]);
     EXPECT_EQ(found, 0u) << "variant " << variant;
   }
   // Profiles that leave the image: a small (blank) image over one corner of the cube only; no crash, nothing
@@ -154,16 +154,21 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
   small->SetRegions(itk::Size<3>{ { 16, 16, 16 } }); // centres -29.5 .. -14.5: the corner at -15
   small->SetOrigin(origin);
   small->Allocate(true);
-  search->SetImage(small);
-  matches = search->Search(positions, normals);
+  matches = search->Search(search->Bind(small, model, topology), positions, normals);
   for (const auto & m : matches)
     EXPECT_FALSE(m.Found);
   auto beside = ImageType::New();
   beside->SetRegions(itk::Size<3>{ { 14, 14, 14 } }); // voxels end at -16 mm, 1 mm short of the corner
   beside->SetOrigin(origin);
   beside->Allocate(true);
-  search->SetImage(beside);
-  EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(positions, normals); }).find("lies entirely outside"),
+  const auto besideTarget = search->Bind(beside, model, topology);
+  EXPECT_NE(
+    dbm_test::ExceptionText([&] { search->Search(besideTarget, positions, normals); }).find("lies entirely outside"),
+    std::string::npos);
+  // A target not made by Bind is named, not dereferenced.
+  EXPECT_NE(dbm_test::ExceptionText([&] {
+              search->Search(SearchType::Target{}, positions, normals);
+            }).find("make it with Bind()"),
             std::string::npos);
 }
 
@@ -182,16 +187,15 @@ TEST(BoundaryPointSearch, LocatesEdgesBetweenSamplesAndIgnoresNoise)
   // Edges that fall between samples: the error is a small fraction of the 0.5 mm step.
   for (const double offset : { 2.1, 3.25, -1.6 })
   {
-    auto search = SearchType::New();
-    search->SetImage(StepImage(15.0 + offset));
-    search->SetModel(model, topology);
+    auto       search = SearchType::New();
+    const auto target = search->Bind(StepImage(15.0 + offset), model, topology);
     search->SetSurfaceParameters(Surface::Epicardium, p);
-    const auto   matches = search->Search(positions, normals);
+    const auto   matches = search->Search(target, positions, normals);
     double       worst = 0.0;
     unsigned int checked = 0;
     for (itk::SizeValueType s = 0; s < matches.size(); ++s)
     {
-      if (!FaceCentre(positions[search->GetSurfaceVertices()[s]]))
+      if (!FaceCentre(positions[target.SurfaceVertices[s]]))
         continue;
       ASSERT_TRUE(matches[s].Found);
       worst = std::max(worst, std::abs(matches[s].Distance - offset));
@@ -206,18 +210,17 @@ TEST(BoundaryPointSearch, LocatesEdgesBetweenSamplesAndIgnoresNoise)
   double outliers[2] = { 0, 0 }, total = 0;
   for (const int smooth : { 0, 1 })
   {
-    auto search = SearchType::New();
-    search->SetImage(image);
-    search->SetModel(model, topology);
+    auto       search = SearchType::New();
+    const auto target = search->Bind(image, model, topology);
     search->SetSurfaceParameters(Surface::Epicardium, p);
     if (!smooth)
       search->SetProfileSmoothing(0.0);
-    EXPECT_DOUBLE_EQ(search->GetEffectiveProfileSmoothing(), smooth ? 0.5 : 0.0);
-    const auto matches = search->Search(positions, normals);
+    EXPECT_DOUBLE_EQ(search->GetEffectiveProfileSmoothing(image), smooth ? 0.5 : 0.0);
+    const auto matches = search->Search(target, positions, normals);
     total = 0;
     for (itk::SizeValueType s = 0; s < matches.size(); ++s)
     {
-      if (!FaceCentre(positions[search->GetSurfaceVertices()[s]]))
+      if (!FaceCentre(positions[target.SurfaceVertices[s]]))
         continue;
       ++total;
       outliers[smooth] += !matches[s].Found || std::abs(matches[s].Distance - 3.0) > 1.0;
@@ -303,7 +306,20 @@ TEST(SymmetricAffineICPRegistration, RecoversAKnownMotionOfAnImageMadeFromTheMod
   // The output model is the input moved by the transform, with every array kept.
   const ModelType * out = registration->GetOutput();
   EXPECT_LT(out->GetPoint(100).EuclideanDistanceTo(T->TransformPoint(model->GetPoint(100))), 1e-9);
-  EXPECT_TRUE(out->HasCellArray("RegionLabel"));
+  // Every array of the input, value for value (the model moves, its attributes do not).
+  ASSERT_FALSE(model->GetCellArrays().empty());
+  ASSERT_FALSE(model->GetPointArrays().empty());
+  for (const auto * arrays : { &model->GetCellArrays(), &model->GetPointArrays() })
+  {
+    for (const auto & named : *arrays)
+    {
+      const bool cell = arrays == &model->GetCellArrays();
+      ASSERT_TRUE(cell ? out->HasCellArray(named.first) : out->HasPointArray(named.first)) << named.first;
+      const auto & kept = cell ? out->GetCellArray(named.first) : out->GetPointArray(named.first);
+      EXPECT_EQ(kept.NumberOfComponents, named.second.NumberOfComponents) << named.first;
+      EXPECT_EQ(kept.Values, named.second.Values) << named.first;
+    }
+  }
 }
 
 class SymmetricAffineICPRegistrationOnThePhantom : public ::testing::TestWithParam<Modality>
@@ -356,7 +372,48 @@ TEST(SymmetricAffineICPRegistration, BadInputGivesClearErrors)
   auto none = RegistrationType::New();
   none->SetInput(source->GetOutput());
   text = dbm_test::ExceptionText([&] { none->Update(); });
-  EXPECT_NE(text.find("Image"), std::string::npos) << text;
+  EXPECT_NE(text.find("Input Image is required but not set"), std::string::npos) << text;
+}
+
+TEST(SymmetricAffineICPRegistration, ReportsProgressAndAborts)
+{
+  const auto frame = dbm_registration::Frame(dbm_registration::Modality::SPECT);
+  auto       source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  auto registration = RegistrationType::New();
+  registration->SetInput(source->GetOutput());
+  registration->SetImage(frame->GetOutput());
+  registration->SetInitialTransform(
+    dbm_registration::StartPose(source->GetOutput(), frame->GetModifiablePhantom(), 10.0, 5.0, 1.0));
+  registration->SetMaximumIterationsPerStage(4);
+  registration->SetConvergenceTolerance(0.0); // every stage runs its 4 iterations
+  dbm_registration::Configure(registration->GetModifiableBoundarySearch(), dbm_registration::Modality::SPECT, 24.0);
+  const dbm_test::ProgressRecorder recorder(registration);
+  registration->Update();
+  EXPECT_EQ(registration->GetTotalIterations(), 12u);
+  const auto & progress = recorder.Values();
+  ASSERT_FALSE(progress.empty());
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  EXPECT_FLOAT_EQ(progress.back(), 1.0f);
+  // After iteration 1 of the similarity stage: 6 of the 12 iterations of the budget.
+  EXPECT_TRUE(std::any_of(progress.begin(), progress.end(), [](float f) { return std::abs(f - 0.5f) < 1e-6f; }));
+
+  // Abort in the similarity stage: a ProcessAborted that says where, and no output is taken for a result.
+  auto abortAt = itk::CStyleCommand::New();
+  abortAt->SetCallback([](itk::Object * caller, const itk::EventObject &, void *) {
+    auto * r = static_cast<RegistrationType *>(caller);
+    if (r->GetCurrentStage() == RegistrationType::StageType::Similarity && r->GetCurrentIteration() == 1)
+      r->AbortGenerateDataOn();
+  });
+  registration->AddObserver(itk::IterationEvent(), abortAt);
+  registration->SetMaximumIterationsPerStage(5);
+  const std::string where = dbm_test::AbortDescription([&] { registration->Update(); });
+  EXPECT_NE(where.find("aborted at stage 1, iteration 2"), std::string::npos) << where;
+  EXPECT_EQ(registration->GetTotalIterations(), 7u); // 5 rigid, 2 similarity
+  // The next update starts afresh and completes.
+  registration->RemoveAllObservers();
+  registration->Update();
+  EXPECT_EQ(registration->GetTotalIterations(), 15u);
 }
 
 TEST(SymmetricAffineICPRegistration, LeastSquaresShrinksTheModelOnNoisyImages)

@@ -19,12 +19,15 @@
 #include "dbmTestHelpers.h"
 #include "itkCommand.h"
 #include "itkLeftVentricleModelSource.h"
+#include "itkMeshToImageRasterizer.h"
 #include "itkMyocardialStrainFilter.h"
 #include "itkTensorMassDeformableMeshFilter.h"
+#include "itkStreamingImageFilter.h"
 #include "itkVentricularFunction.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace
@@ -120,6 +123,125 @@ TEST(TensorMassDeformableMeshFilter, ExplicitSchemeConvergesToTheStaticSolution)
             << preconditioned->GetNumberOfIterations() << ", plain " << plain->GetNumberOfIterations() << std::endl;
 }
 
+TEST(TensorMassDeformableMeshFilter, StaticSolutionEqualsAnIndependentFiniteElementSolve)
+{
+  // The reference is built without the module's stiffness or solver: linear tetrahedra, K_e = V B^T D B with the
+  // isotropic Voigt elasticity D, assembled into a sparse matrix, fixed vertices eliminated, and solved with
+  // Eigen's sparse Cholesky (LDL^T).
+  const double                E = 1.0, nu = 0.3;
+  const auto                  l = Load(0.002);
+  auto                        solved = Deform(l, FilterType::SolverModeType::Static, true, E, 1.0);
+  const ModelType *           model = l.source->GetOutput();
+  const auto                  x = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                  tets = model->GetTetrahedra();
+  const double                lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
+  Eigen::Matrix<double, 6, 6> D = Eigen::Matrix<double, 6, 6>::Zero();
+  D.topLeftCorner<3, 3>().setConstant(lambda);
+  for (int i = 0; i < 3; ++i)
+  {
+    D(i, i) += 2 * mu;
+    D(i + 3, i + 3) = mu;
+  }
+  std::vector<Eigen::Triplet<double>> entries;
+  for (const auto & t : tets)
+  {
+    Eigen::Vector3d p[4];
+    for (int k = 0; k < 4; ++k)
+      p[k] = Eigen::Vector3d(x[t[k]][0], x[t[k]][1], x[t[k]][2]);
+    Eigen::Matrix3d J;
+    J << p[1] - p[0], p[2] - p[0], p[3] - p[0];
+    const double          volume = std::abs(J.determinant()) / 6.0;
+    const Eigen::Matrix3d G = J.inverse(); // row k: gradient of the shape function of vertex k + 1
+    Eigen::Vector3d       g[4];
+    for (int k = 1; k < 4; ++k)
+      g[k] = G.row(k - 1).transpose();
+    g[0] = -(g[1] + g[2] + g[3]);
+    Eigen::Matrix<double, 6, 12> B = Eigen::Matrix<double, 6, 12>::Zero();
+    for (int k = 0; k < 4; ++k)
+    {
+      B(0, 3 * k) = g[k].x();
+      B(1, 3 * k + 1) = g[k].y();
+      B(2, 3 * k + 2) = g[k].z();
+      B(3, 3 * k) = g[k].y(); // engineering shear strains xy, yz, zx
+      B(3, 3 * k + 1) = g[k].x();
+      B(4, 3 * k + 1) = g[k].z();
+      B(4, 3 * k + 2) = g[k].y();
+      B(5, 3 * k) = g[k].z();
+      B(5, 3 * k + 2) = g[k].x();
+    }
+    const Eigen::Matrix<double, 12, 12> Ke = volume * B.transpose() * D * B;
+    for (int a = 0; a < 12; ++a)
+      for (int b = 0; b < 12; ++b)
+        entries.emplace_back(3 * t[a / 3] + a % 3, 3 * t[b / 3] + b % 3, Ke(a, b));
+  }
+  // Free degrees of freedom: all but the fixed (base) vertices'.
+  std::vector<int>  freeIndex(3 * x.size(), -1);
+  std::vector<char> fixed(x.size(), 0);
+  for (const auto v : l.base)
+    fixed[v] = 1;
+  int unknowns = 0;
+  for (itk::IdentifierType v = 0; v < x.size(); ++v)
+    for (int d = 0; d < 3 && !fixed[v]; ++d)
+      freeIndex[3 * v + d] = unknowns++;
+  std::vector<Eigen::Triplet<double>> reduced;
+  for (const auto & e : entries)
+    if (freeIndex[e.row()] >= 0 && freeIndex[e.col()] >= 0)
+      reduced.emplace_back(freeIndex[e.row()], freeIndex[e.col()], e.value());
+  Eigen::SparseMatrix<double> K(unknowns, unknowns);
+  K.setFromTriplets(reduced.begin(), reduced.end());
+  Eigen::VectorXd f(unknowns);
+  for (itk::IdentifierType v = 0; v < x.size(); ++v)
+    for (int d = 0; d < 3; ++d)
+      if (freeIndex[3 * v + d] >= 0)
+        f(freeIndex[3 * v + d]) = l.pressure[v](d);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(K);
+  ASSERT_EQ(cholesky.info(), Eigen::Success);
+  const Eigen::VectorXd u = cholesky.solve(f);
+  const auto &          displacement = solved->GetOutput()->GetPointArray("Displacement");
+  double                worst = 0.0, scale = u.cwiseAbs().maxCoeff();
+  for (itk::IdentifierType v = 0; v < x.size(); ++v)
+    for (int d = 0; d < 3; ++d)
+    {
+      const double reference = freeIndex[3 * v + d] >= 0 ? u(freeIndex[3 * v + d]) : 0.0;
+      worst = std::max(worst, std::abs(displacement(v, d) - reference));
+    }
+  std::cout << "static solve against sparse Cholesky: max displacement " << scale << " mm, max difference " << worst
+            << " mm over " << unknowns << " unknowns" << std::endl;
+  EXPECT_GT(scale, 0.1);
+  EXPECT_LT(worst, 1e-6 * scale);
+}
+
+TEST(TensorMassDeformableMeshFilter, AbortStopsTheIterationsAndProgressRises)
+{
+  const auto l = Load(0.002);
+  auto       filter = FilterType::New();
+  filter->SetInput(l.source->GetOutput());
+  filter->SetFixedVertices(l.base);
+  filter->SetExternalForces(l.pressure);
+  filter->SetMaximumNumberOfIterations(40);
+  filter->SetConvergenceTolerance(0.0); // never converged: the loop runs to its end unless aborted
+  const dbm_test::ProgressRecorder recorder(filter);
+  const auto &                     progress = recorder.Values();
+  auto                             abortAt = itk::CStyleCommand::New();
+  abortAt->SetCallback([](itk::Object * caller, const itk::EventObject &, void *) {
+    auto * f = static_cast<FilterType *>(caller);
+    if (f->GetNumberOfIterations() == 10)
+      f->AbortGenerateDataOn();
+  });
+  const unsigned long abortTag = filter->AddObserver(itk::IterationEvent(), abortAt);
+  const std::string   where = dbm_test::AbortDescription([&] { filter->Update(); });
+  EXPECT_NE(where.find("aborted at step 10"), std::string::npos) << where;
+  EXPECT_EQ(filter->GetNumberOfIterations(), 10u);
+  ASSERT_FALSE(progress.empty());
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+  EXPECT_NEAR(progress.back(), 10.0f / 40.0f, 1e-6f);
+  // Without the abort the next update runs the whole loop.
+  filter->RemoveObserver(abortTag);
+  filter->Update();
+  EXPECT_EQ(filter->GetNumberOfIterations(), 40u);
+  EXPECT_NEAR(progress.back(), 1.0f, 1e-6f);
+}
+
 TEST(TensorMassDeformableMeshFilter, PreconditioningMakesConvergenceIndependentOfStiffness)
 {
   // The same deformation with a 100 times stiffer material (forces scaled alike). Preconditioned, the stable
@@ -202,8 +324,10 @@ TEST(TensorMassDeformableMeshFilter, RegionsThatDoNotSeeTheImageGetNoForce)
   filter->GetModifiableBoundarySearch()->SetRegionParameters(17, SearchType::RegionParameters{ 0.0, 1.0 });
   filter->Update();
   const auto & forces = filter->GetLastExternalForces();
-  const auto & surface = filter->GetModifiableBoundarySearch()->GetSurfaceVertices();
-  const auto & regions = filter->GetModifiableBoundarySearch()->GetSurfaceVertexRegions();
+  const auto   target =
+    filter->GetModifiableBoundarySearch()->Bind(frame->GetOutput(), model, itk::TetrahedralMeshTopology(model));
+  const auto & surface = target.SurfaceVertices;
+  const auto & regions = target.VertexRegion;
   unsigned int apex = 0, pushed = 0;
   for (itk::SizeValueType s = 0; s < surface.size(); ++s)
   {
@@ -559,4 +683,88 @@ TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
   EXPECT_NE(text.find("vertex " + std::to_string(model->GetNumberOfPoints() - 1) + " belongs to no tetrahedron"),
             std::string::npos)
     << text;
+}
+
+TEST(TensorMassDeformableMeshFilter, ComposesWithTheOtherStagesInOneStreamedPipeline)
+{
+  // image source and model source -> registration -> fit -> rasterizer (reference grid: the image source's output,
+  // never updated by hand) -> streamer of 6 pieces, one Update. Each mesh stage runs once, the rasterizer once
+  // per piece, and each later change re-runs exactly the stages that depend on it.
+  using PhantomType = itk::CardiacPhantomImageSource<ImageType>;
+  using LabelImageType = itk::Image<int, 3>;
+  auto image = PhantomType::New();
+  image->SetGridPreset(PhantomType::GridPresetType::SPECT64);
+  auto model = itk::LeftVentricleModelSource::New();
+  model->Update(); // for the start pose only
+  auto start = StartPose(model->GetOutput(), image->GetModifiablePhantom(), 5.0, 3.0, 1.0);
+  auto registration = RegistrationType::New();
+  registration->SetInput(model->GetOutput());
+  registration->SetImage(image->GetOutput());
+  registration->SetInitialTransform(start);
+  registration->SetMaximumIterationsPerStage(3);
+  Configure(registration->GetModifiableBoundarySearch(), Modality::SPECT, 24.0);
+  auto fit = FilterType::New();
+  fit->SetInput(registration->GetOutput());
+  fit->SetImage(image->GetOutput());
+  Configure(fit->GetModifiableBoundarySearch(), Modality::SPECT, 8.0);
+  fit->SetMaximumNumberOfIterations(5);
+  auto rasterizer = itk::MeshToImageRasterizer<LabelImageType>::New();
+  rasterizer->SetInput(fit->GetOutput());
+  rasterizer->SetReferenceImage(image->GetOutput());
+  auto streamer = itk::StreamingImageFilter<LabelImageType, LabelImageType>::New();
+  streamer->SetInput(rasterizer->GetOutput());
+  streamer->SetNumberOfStreamDivisions(6);
+  dbm_test::RunCounter imageRuns(image), modelRuns(model), registrationRuns(registration), fitRuns(fit),
+    rasterizerRuns(rasterizer);
+  const auto expect =
+    [&](unsigned int images, unsigned int registrations, unsigned int fits, unsigned int pieces, const char * after) {
+      EXPECT_EQ(imageRuns.Runs(), images) << after;
+      EXPECT_EQ(modelRuns.Runs(), 0u) << after;
+      EXPECT_EQ(registrationRuns.Runs(), registrations) << after;
+      EXPECT_EQ(fitRuns.Runs(), fits) << after;
+      EXPECT_EQ(rasterizerRuns.Runs(), pieces) << after;
+    };
+  const auto searchMTime = fit->GetModifiableBoundarySearch()->GetMTime();
+  streamer->Update();
+  expect(1, 1, 1, 6, "the first update");
+  EXPECT_EQ(fit->GetModifiableBoundarySearch()->GetMTime(), searchMTime) << "a run changed the search's state";
+  EXPECT_EQ(streamer->GetOutput()->GetLargestPossibleRegion(), image->GetOutput()->GetLargestPossibleRegion());
+  streamer->Update();
+  expect(1, 1, 1, 6, "an update with nothing changed");
+
+  // The streamed labels are those of the fit rasterized whole, voxel for voxel.
+  auto whole = itk::MeshToImageRasterizer<LabelImageType>::New();
+  whole->SetInput(fit->GetOutput());
+  whole->SetReferenceImage(image->GetOutput());
+  whole->Update();
+  expect(1, 1, 1, 6, "a second consumer of the fit");
+  const auto &       streamedBuffer = *streamer->GetOutput()->GetPixelContainer();
+  const auto &       wholeBuffer = *whole->GetOutput()->GetPixelContainer();
+  itk::SizeValueType inside = 0, differ = 0;
+  for (itk::SizeValueType i = 0; i < wholeBuffer.Size(); ++i)
+  {
+    inside += wholeBuffer[i] >= 0;
+    differ += wholeBuffer[i] != streamedBuffer[i];
+  }
+  EXPECT_GT(inside, 1000u);
+  EXPECT_EQ(differ, 0u);
+
+  rasterizer->SetOutsideValue(-2);
+  streamer->Update();
+  expect(1, 1, 1, 12, "a change of the rasterizer only");
+  fit->GetModifiableBoundarySearch()->SetProfileStep(0.25);
+  streamer->Update();
+  expect(1, 1, 2, 18, "a change of the fit's search");
+  RegistrationType::TransformType::OutputVectorType shift;
+  shift.Fill(1.0);
+  start->Translate(shift);
+  streamer->Update();
+  expect(1, 2, 3, 24, "a change of the initial transform's parameters");
+  model->GetOutput()->SetRegionLabel(0, 5);
+  streamer->Update();
+  expect(1, 3, 4, 30, "an edit of the model's arrays");
+  EXPECT_EQ(fit->GetOutput()->GetRegionLabel(0), 5);
+  image->SetShadingAmplitude(0.1);
+  streamer->Update();
+  expect(2, 4, 5, 36, "a change of the image");
 }

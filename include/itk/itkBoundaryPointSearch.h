@@ -21,6 +21,7 @@
 #include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkLinearInterpolateImageFunction.h"
+#include "itkMultiThreaderBase.h"
 #include "itkObject.h"
 #include "itkTetrahedralMeshTopology.h"
 
@@ -73,6 +74,10 @@ operator<<(std::ostream & out, const BoundaryPointSearchEnums::SurfaceClass valu
  * Defaults: base and untagged vertices do not search; other surfaces search 10 mm with any gradient sign, no
  * range check and threshold 0 (set them for a modality; see the tests and examples for MR and SPECT).
  *
+ * The object holds parameters only. A run binds it to an image and a model (Bind), and searches that Target with
+ * the caller's threader, so that a filter using the search changes none of its state while it runs (and the
+ * search's MTime says only when a parameter changed).
+ *
  * Threaded over vertices.
  *
  * \ingroup DeformableBiomechanicalModels
@@ -121,13 +126,6 @@ public:
   };
 
   void
-  SetImage(const ImageType * image);
-  const ImageType *
-  GetImage() const
-  {
-    return m_Image;
-  }
-  void
   SetSurfaceParameters(SurfaceClass surface, const SurfaceParameters & parameters)
   {
     m_Surface[static_cast<unsigned int>(surface)] = parameters;
@@ -154,9 +152,9 @@ public:
    * (the interpolated profile is already smooth at that scale, noise is not), 0 means none. */
   itkSetMacro(ProfileSmoothing, double);
   itkGetConstMacro(ProfileSmoothing, double);
-  /** The smoothing used for the current image (mm). */
+  /** The smoothing used on this image (mm). */
   double
-  GetEffectiveProfileSmoothing() const;
+  GetEffectiveProfileSmoothing(const ImageType * image) const;
   /** Weight each match by how well the image resolves its profile: (smallest spacing / spacing along the normal)^2,
    * so that profiles across thick slices (the apex and base of a short-axis stack) hardly pull (default on). */
   itkSetMacro(AnisotropyWeighting, bool);
@@ -166,34 +164,34 @@ public:
   itkSetMacro(InsideOffset, double);
   itkGetConstMacro(InsideOffset, double);
 
-  /** Per surface vertex of the model (TetrahedralMeshTopology::GetSurfaceVertices order): its surface class
-   * and region, from the model's SurfaceTag and RegionLabel. */
-  void
-  SetModel(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology);
+  using InterpolatorType = LinearInterpolateImageFunction<ImageType, double>;
+  /** What one run searches: the image, and per surface vertex of the model (TetrahedralMeshTopology::
+   * GetSurfaceVertices order) its surface class and region, from the model's SurfaceTag and RegionLabel. */
+  struct Target
+  {
+    typename ImageType::ConstPointer   Image;
+    typename InterpolatorType::Pointer Interpolator;
+    std::vector<IdentifierType>        SurfaceVertices;
+    std::vector<SurfaceClass>          VertexSurface;
+    std::vector<int>                   VertexRegion; // the smallest RegionLabel of the vertex's tetrahedra
+  };
 
-  /** Matches for the surface vertices at the given positions (indexed by vertex id) with the given outward
-   * normals; the result is indexed like GetSurfaceVertices(). extentScale multiplies ExtentScale for this call
-   * (the coarse-to-fine schedule of a stage), so that a search does not change the object's state. */
+  /** Bind the search to an image (non-empty, with a finite value) and a model. */
+  Target
+  Bind(const ImageType * image, const BiomechanicalModel * model, const TetrahedralMeshTopology & topology) const;
+
+  /** Matches for the target's surface vertices at the given positions (indexed by vertex id) with the given
+   * outward normals; the result is indexed like Target::SurfaceVertices. extentScale multiplies ExtentScale for
+   * this call (the coarse-to-fine schedule of a stage). Threaded over vertices with threader (a filter passes its
+   * own, with its number of work units); nullptr: a new default threader. */
   std::vector<Match>
-  Search(const std::vector<PointType> & positions, const std::vector<VectorType> & normals,
-         double extentScale = 1.0) const;
+  Search(const Target & target, const std::vector<PointType> & positions, const std::vector<VectorType> & normals,
+         double extentScale = 1.0, MultiThreaderBase * threader = nullptr) const;
 
-  /** The largest weight a match of the current model can have (surface and region weights of the surfaces and
+  /** The largest weight a match of the target can have (surface and region weights of the surfaces and
    * regions that search): a bound for the stiffness of the external forces. */
   double
-  GetMaximumWeight() const;
-
-  const std::vector<IdentifierType> &
-  GetSurfaceVertices() const
-  {
-    return m_SurfaceVertices;
-  }
-  /** Region label of each surface vertex (the smallest RegionLabel of its tetrahedra). */
-  const std::vector<int> &
-  GetSurfaceVertexRegions() const
-  {
-    return m_VertexRegion;
-  }
+  GetMaximumWeight(const Target & target) const;
 
 protected:
   BoundaryPointSearch();
@@ -202,19 +200,14 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  typename ImageType::ConstPointer                                    m_Image;
-  typename LinearInterpolateImageFunction<ImageType, double>::Pointer m_Interpolator;
-  std::array<SurfaceParameters, NumberOfSurfaceClasses>               m_Surface;
-  std::map<int, RegionParameters>                                     m_Regions;
-  double                                                              m_ExtentScale{ 1.0 };
-  double                                                              m_ProfileStep{ 0.5 };
-  double                                                              m_ProfileSmoothing{ -1.0 };
-  bool                                                                m_AnisotropyWeighting{ true };
-  double                                                              m_AutomaticSmoothingFactor{ 0.5 };
-  double                                                              m_InsideOffset{ 1.5 };
-  std::vector<IdentifierType>                                         m_SurfaceVertices;
-  std::vector<unsigned int>                                           m_VertexSurface;
-  std::vector<int>                                                    m_VertexRegion;
+  std::array<SurfaceParameters, NumberOfSurfaceClasses> m_Surface;
+  std::map<int, RegionParameters>                       m_Regions;
+  double                                                m_ExtentScale{ 1.0 };
+  double                                                m_ProfileStep{ 0.5 };
+  double                                                m_ProfileSmoothing{ -1.0 };
+  bool                                                  m_AnisotropyWeighting{ true };
+  double                                                m_AutomaticSmoothingFactor{ 0.5 };
+  double                                                m_InsideOffset{ 1.5 };
 };
 } // namespace itk
 

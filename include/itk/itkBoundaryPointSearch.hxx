@@ -29,40 +29,39 @@ namespace itk
 {
 template <typename TImage>
 BoundaryPointSearch<TImage>::BoundaryPointSearch()
-  : m_Interpolator(LinearInterpolateImageFunction<ImageType, double>::New())
 {
   m_Surface[static_cast<unsigned int>(SurfaceClass::Base)].Extent = 0.0;
   m_Surface[static_cast<unsigned int>(SurfaceClass::Untagged)].Extent = 0.0;
 }
 
 template <typename TImage>
-void
-BoundaryPointSearch<TImage>::SetImage(const ImageType * image)
+auto
+BoundaryPointSearch<TImage>::Bind(const ImageType * image, const BiomechanicalModel * model,
+                                  const TetrahedralMeshTopology & topology) const -> Target
 {
   if (image == nullptr || image->GetBufferedRegion().GetNumberOfPixels() == 0)
   {
     itkExceptionMacro("the image to search is null or empty");
   }
+  if (model == nullptr)
+  {
+    itkExceptionMacro("no model to search for");
+  }
   ModelImageOverlap::CheckFinite(image, "boundary search");
-  m_Image = image;
-  m_Interpolator->SetInputImage(image);
-  this->Modified();
-}
-
-template <typename TImage>
-void
-BoundaryPointSearch<TImage>::SetModel(const BiomechanicalModel * model, const TetrahedralMeshTopology & topology)
-{
-  m_SurfaceVertices = topology.GetSurfaceVertices();
-  m_VertexSurface.resize(m_SurfaceVertices.size());
-  m_VertexRegion.resize(m_SurfaceVertices.size());
+  Target target;
+  target.Image = image;
+  target.Interpolator = InterpolatorType::New();
+  target.Interpolator->SetInputImage(image);
+  target.SurfaceVertices = topology.GetSurfaceVertices();
+  target.VertexSurface.resize(target.SurfaceVertices.size());
+  target.VertexRegion.resize(target.SurfaceVertices.size());
   const int endoLV = static_cast<int>(SurfaceTagFlag::EndocardiumLV);
   const int endoRV = static_cast<int>(SurfaceTagFlag::EndocardiumRV);
   const int epi = static_cast<int>(SurfaceTagFlag::Epicardium);
   const int base = static_cast<int>(SurfaceTagFlag::Base);
-  for (SizeValueType s = 0; s < m_SurfaceVertices.size(); ++s)
+  for (SizeValueType s = 0; s < target.SurfaceVertices.size(); ++s)
   {
-    const IdentifierType v = m_SurfaceVertices[s];
+    const IdentifierType v = target.SurfaceVertices[s];
     const int            tag = model->GetSurfaceTag(v);
     SurfaceClass         c = SurfaceClass::Untagged;
     if (tag & base)
@@ -73,7 +72,7 @@ BoundaryPointSearch<TImage>::SetModel(const BiomechanicalModel * model, const Te
       c = SurfaceClass::EndocardiumRV;
     else if (tag & epi)
       c = SurfaceClass::Epicardium;
-    m_VertexSurface[s] = static_cast<unsigned int>(c);
+    target.VertexSurface[s] = c;
     // Region: the smallest label among the vertex's tetrahedra (deterministic).
     const auto range = topology.GetVertexTetrahedra(v);
     int        label = std::numeric_limits<int>::max();
@@ -81,19 +80,20 @@ BoundaryPointSearch<TImage>::SetModel(const BiomechanicalModel * model, const Te
     {
       label = std::min(label, model->GetRegionLabel(*t));
     }
-    m_VertexRegion[s] = range.first == range.second ? 0 : label;
+    target.VertexRegion[s] = range.first == range.second ? 0 : label;
   }
-  this->Modified();
+  return target;
 }
 
 template <typename TImage>
 auto
-BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, const std::vector<VectorType> & normals,
-                                    double callExtentScale) const -> std::vector<Match>
+BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<PointType> & positions,
+                                    const std::vector<VectorType> & normals, double callExtentScale,
+                                    MultiThreaderBase * threader) const -> std::vector<Match>
 {
-  if (!m_Image)
+  if (!target.Image || !target.Interpolator)
   {
-    itkExceptionMacro("no image set");
+    itkExceptionMacro("the search target has no image: make it with Bind()");
   }
   if (!(m_ProfileStep > 0.0))
   {
@@ -101,17 +101,17 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
   }
   // Where the model is now (after any initial transform): outside the image, nothing could be found.
   std::vector<PointType> surface;
-  surface.reserve(m_SurfaceVertices.size());
-  for (const IdentifierType v : m_SurfaceVertices)
+  surface.reserve(target.SurfaceVertices.size());
+  for (const IdentifierType v : target.SurfaceVertices)
   {
     if (v < positions.size())
     {
       surface.push_back(positions[v]);
     }
   }
-  ModelImageOverlap::CheckPoints(surface, m_Image.GetPointer(), "boundary search");
+  ModelImageOverlap::CheckPoints(surface, target.Image.GetPointer(), "boundary search");
   // The profile's smoothing kernel (normalised Gaussian on the samples), the same for every vertex.
-  const double        sigma = this->GetEffectiveProfileSmoothing();
+  const double        sigma = this->GetEffectiveProfileSmoothing(target.Image);
   const int           kernelRadius = sigma > 0.0 ? static_cast<int>(std::ceil(3.0 * sigma / m_ProfileStep)) : 0;
   std::vector<double> kernel(2 * kernelRadius + 1, 1.0);
   if (kernelRadius > 0)
@@ -131,8 +131,8 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
   // How well the image resolves a profile along n: the sampling spacing along n is sqrt(sum_i (n . d_i)^2 h_i^2)
   // for the image axes d_i and spacings h_i; a match's variance grows with its square, so its weight is
   // (smallest spacing / spacing along n)^2: 1 in plane, about 0.02 across 10 mm slices of 1.4 mm pixels.
-  const auto & direction = m_Image->GetDirection();
-  const auto & spacing = m_Image->GetSpacing();
+  const auto & direction = target.Image->GetDirection();
+  const auto & spacing = target.Image->GetSpacing();
   double       smallest = spacing[0];
   for (unsigned int i = 1; i < ImageType::ImageDimension; ++i)
   {
@@ -155,12 +155,12 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
     }
     return along > 0.0 ? smallest * smallest / along : 1.0;
   };
-  std::vector<Match> matches(m_SurfaceVertices.size());
+  std::vector<Match> matches(target.SurfaceVertices.size());
   const auto         search = [&](SizeValueType s) {
-    const IdentifierType      v = m_SurfaceVertices[s];
-    const SurfaceParameters & p = m_Surface[m_VertexSurface[s]];
+    const IdentifierType      v = target.SurfaceVertices[s];
+    const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
     double                    extentScale = m_ExtentScale * callExtentScale, weight = p.Weight;
-    const auto                region = m_Regions.find(m_VertexRegion[s]);
+    const auto                region = m_Regions.find(target.VertexRegion[s]);
     if (region != m_Regions.end())
     {
       extentScale *= region->second.ExtentScale;
@@ -185,8 +185,8 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
     using IndexType = ContinuousIndex<double, ImageType::ImageDimension>;
     const PointType first = positions[v] + normals[v] * (-(n + margin) * m_ProfileStep);
     const PointType second = first + normals[v] * m_ProfileStep;
-    const IndexType start = m_Image->template TransformPhysicalPointToContinuousIndex<double>(first);
-    const IndexType next = m_Image->template TransformPhysicalPointToContinuousIndex<double>(second);
+    const IndexType start = target.Image->template TransformPhysicalPointToContinuousIndex<double>(first);
+    const IndexType next = target.Image->template TransformPhysicalPointToContinuousIndex<double>(second);
     const auto      rawValid = [&](int k) {
       if (rawState[k] == 0)
       {
@@ -196,9 +196,9 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
           index[d] = start[d] + k * (next[d] - start[d]);
         }
         rawState[k] = 2;
-        if (m_Interpolator->IsInsideBuffer(index))
+        if (target.Interpolator->IsInsideBuffer(index))
         {
-          raw[k] = m_Interpolator->EvaluateAtContinuousIndex(index);
+          raw[k] = target.Interpolator->EvaluateAtContinuousIndex(index);
           rawState[k] = std::isfinite(raw[k]) ? 1 : 2;
         }
       }
@@ -271,20 +271,26 @@ BoundaryPointSearch<TImage>::Search(const std::vector<PointType> & positions, co
       m.Weight = weight * resolution(normals[v]);
     }
   };
-  MultiThreaderBase::Pointer threader = MultiThreaderBase::New();
-  threader->ParallelizeArray(0, m_SurfaceVertices.size(), search, nullptr);
+  MultiThreaderBase::Pointer own;
+  if (threader == nullptr)
+  {
+    own = MultiThreaderBase::New();
+    threader = own;
+  }
+  // No filter given: the calling filter reports its own progress over its iterations.
+  threader->ParallelizeArray(0, target.SurfaceVertices.size(), search, nullptr);
   return matches;
 }
 
 template <typename TImage>
 double
-BoundaryPointSearch<TImage>::GetEffectiveProfileSmoothing() const
+BoundaryPointSearch<TImage>::GetEffectiveProfileSmoothing(const ImageType * image) const
 {
-  if (m_ProfileSmoothing >= 0.0 || !m_Image)
+  if (m_ProfileSmoothing >= 0.0 || image == nullptr)
   {
     return std::max(0.0, m_ProfileSmoothing);
   }
-  const auto & spacing = m_Image->GetSpacing();
+  const auto & spacing = image->GetSpacing();
   double       smallest = spacing[0];
   for (unsigned int d = 1; d < ImageType::ImageDimension; ++d)
   {
@@ -295,14 +301,14 @@ BoundaryPointSearch<TImage>::GetEffectiveProfileSmoothing() const
 
 template <typename TImage>
 double
-BoundaryPointSearch<TImage>::GetMaximumWeight() const
+BoundaryPointSearch<TImage>::GetMaximumWeight(const Target & target) const
 {
   double largest = 0.0;
-  for (SizeValueType s = 0; s < m_SurfaceVertices.size(); ++s)
+  for (SizeValueType s = 0; s < target.SurfaceVertices.size(); ++s)
   {
-    const SurfaceParameters & p = m_Surface[m_VertexSurface[s]];
+    const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
     double                    extent = p.Extent * m_ExtentScale, weight = p.Weight;
-    const auto                region = m_Regions.find(m_VertexRegion[s]);
+    const auto                region = m_Regions.find(target.VertexRegion[s]);
     if (region != m_Regions.end())
     {
       extent *= region->second.ExtentScale;
@@ -330,8 +336,8 @@ BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
        << std::endl;
   }
   os << indent << "AnisotropyWeighting: " << m_AnisotropyWeighting << std::endl;
-  os << indent << "ProfileSmoothing: " << m_ProfileSmoothing << " (effective " << this->GetEffectiveProfileSmoothing()
-     << " mm)" << std::endl;
+  os << indent << "ProfileSmoothing: " << m_ProfileSmoothing
+     << (m_ProfileSmoothing < 0.0 ? " (automatic: half the smallest spacing)" : " mm") << std::endl;
   os << indent << "ExtentScale: " << m_ExtentScale << ", ProfileStep: " << m_ProfileStep
      << ", InsideOffset: " << m_InsideOffset << std::endl;
 }

@@ -110,15 +110,11 @@ public:
   const ModelType *
   GetInput() const;
 
-  /** Take the output grid from this image (kept as a pointer; its geometry is read at each update). */
-  void
-  SetReferenceImage(const ImageBase<3> * image);
-
-  /** The filter's own time and that of the objects it owns or was given (the reference image), so that changing one of
-   * them through its accessor re-runs the filter. */
-  ModifiedTimeType
-  GetMTime() const override;
-  itkGetConstObjectMacro(ReferenceImage, ImageBase<3>);
+  /** Take the output grid from this image (origin, spacing, direction, largest region): an optional named input
+   * "ReferenceImage", so that its information comes through the pipeline (a reader need not be updated first) and a
+   * change of it re-runs the rasterizer. Only the output's requested region of it is requested. */
+  itkSetInputMacro(ReferenceImage, ImageBase<3>);
+  itkGetInputMacro(ReferenceImage, ImageBase<3>);
 
   itkSetMacro(Size, SizeType);
   itkGetConstMacro(Size, SizeType);
@@ -144,6 +140,8 @@ protected:
   void
   GenerateOutputInformation() override;
   void
+  GenerateInputRequestedRegion() override;
+  void
   BeforeThreadedGenerateData() override;
   void
   DynamicThreadedGenerateData(const OutputRegionType & region) override;
@@ -151,7 +149,6 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  typename ImageBase<3>::ConstPointer                m_ReferenceImage;
   SizeType                                           m_Size;
   SpacingType                                        m_Spacing;
   PointType                                          m_Origin;

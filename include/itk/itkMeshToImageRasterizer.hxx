@@ -33,6 +33,7 @@ template <typename TOutputImage>
 MeshToImageRasterizer<TOutputImage>::MeshToImageRasterizer()
 {
   this->SetNumberOfRequiredInputs(1);
+  this->AddOptionalInputName("ReferenceImage");
   m_Size.Fill(0);
   m_Spacing.Fill(1.0);
   m_Origin.Fill(0.0);
@@ -57,12 +58,13 @@ MeshToImageRasterizer<TOutputImage>::GetInput() const -> const ModelType *
 
 template <typename TOutputImage>
 void
-MeshToImageRasterizer<TOutputImage>::SetReferenceImage(const ImageBase<3> * image)
+MeshToImageRasterizer<TOutputImage>::GenerateInputRequestedRegion()
 {
-  if (m_ReferenceImage != image)
+  Superclass::GenerateInputRequestedRegion();
+  // The reference image is on the output's grid: ask for the piece being made, so that it streams with the output.
+  if (auto * reference = const_cast<ImageBase<3> *>(this->GetReferenceImage()))
   {
-    m_ReferenceImage = image;
-    this->Modified();
+    reference->SetRequestedRegion(this->GetOutput()->GetRequestedRegion());
   }
 }
 
@@ -72,12 +74,12 @@ MeshToImageRasterizer<TOutputImage>::GenerateOutputInformation()
 {
   OutputImageType * output = this->GetOutput();
   OutputRegionType  region;
-  if (m_ReferenceImage)
+  if (const ImageBase<3> * reference = this->GetReferenceImage())
   {
-    region = m_ReferenceImage->GetLargestPossibleRegion();
-    output->SetSpacing(m_ReferenceImage->GetSpacing());
-    output->SetOrigin(m_ReferenceImage->GetOrigin());
-    output->SetDirection(m_ReferenceImage->GetDirection());
+    region = reference->GetLargestPossibleRegion();
+    output->SetSpacing(reference->GetSpacing());
+    output->SetOrigin(reference->GetOrigin());
+    output->SetDirection(reference->GetDirection());
   }
   else
   {
@@ -270,18 +272,6 @@ MeshToImageRasterizer<TOutputImage>::DynamicThreadedGenerateData(const OutputReg
 }
 
 template <typename TOutputImage>
-ModifiedTimeType
-MeshToImageRasterizer<TOutputImage>::GetMTime() const
-{
-  ModifiedTimeType t = Superclass::GetMTime();
-  if (m_ReferenceImage)
-  {
-    t = std::max(t, m_ReferenceImage->GetMTime());
-  }
-  return t;
-}
-
-template <typename TOutputImage>
 void
 MeshToImageRasterizer<TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
@@ -290,7 +280,7 @@ MeshToImageRasterizer<TOutputImage>::PrintSelf(std::ostream & os, Indent indent)
   os << indent << "CellArrayName: " << m_CellArrayName << " [" << m_CellArrayComponent << "]" << std::endl;
   os << indent << "OutsideValue: " << static_cast<typename NumericTraits<PixelType>::PrintType>(m_OutsideValue)
      << std::endl;
-  os << indent << "ReferenceImage: " << m_ReferenceImage.GetPointer() << std::endl;
+  os << indent << "ReferenceImage: " << this->GetReferenceImage() << std::endl;
   os << indent << "Size: " << m_Size << ", Spacing: " << m_Spacing << ", Origin: " << m_Origin << std::endl;
 }
 } // namespace itk

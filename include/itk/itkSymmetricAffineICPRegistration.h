@@ -23,6 +23,7 @@
 #include "itkBiomechanicalModel.h"
 #include "itkBoundaryPointSearch.h"
 #include "itkDataObjectDecorator.h"
+#include "itkMeshToMeshFilter.h"
 #include "itkPointSetTransformEstimation.h"
 #include "itkProcessObject.h"
 
@@ -65,9 +66,11 @@ operator<<(std::ostream & out, const SymmetricAffineICPRegistrationEnums::Stage 
  * after MaximumIterationsPerStage; the boundary search extent is scaled by StageExtentScale for each stage
  * (coarse to fine). The initial transform (default identity) is settable, and ComputeAxisAlignment gives the
  * rigid transform that puts the model's centroid and long axis on a given point and axis (the paper's initial
- * superimposition of image and model axes). Observers get an IterationEvent after every iteration.
+ * superimposition of image and model axes). Observers get an IterationEvent and a ProgressEvent (by the iteration
+ * budget) after every iteration; AbortGenerateData stops the loop with a ProcessAborted that says where.
  *
- * Inputs: the model (input 0) and the image ("Image"). Outputs: the transformed model (output 0, all
+ * Inputs: the model (input 0), the image ("Image") and optionally the initial transform ("InitialTransform", a
+ * decorated transform). Outputs: the transformed model (output 0, all
  * arrays kept) and the AffineTransform (GetTransformOutput, a decorated output). Errors (itk::ExceptionObject,
  * with the stage and iteration): no image, a model with no surface or bad tetrahedra, too few matches,
  * degenerate matches (collinear, non-unique or singular estimate), a transform that inverts the model.
@@ -75,18 +78,19 @@ operator<<(std::ostream & out, const SymmetricAffineICPRegistrationEnums::Stage 
  * \ingroup DeformableBiomechanicalModels
  */
 template <typename TImage>
-class ITK_TEMPLATE_EXPORT SymmetricAffineICPRegistration : public ProcessObject
+class ITK_TEMPLATE_EXPORT SymmetricAffineICPRegistration
+  : public MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(SymmetricAffineICPRegistration);
 
   using Self = SymmetricAffineICPRegistration;
-  using Superclass = ProcessObject;
+  using Superclass = MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(SymmetricAffineICPRegistration, ProcessObject);
+  itkTypeMacro(SymmetricAffineICPRegistration, MeshToMeshFilter);
 
   using ImageType = TImage;
   using ModelType = BiomechanicalModel;
@@ -99,15 +103,13 @@ public:
   using StageType = SymmetricAffineICPRegistrationEnums::Stage;
 
   using Superclass::SetInput;
-  void
-  SetInput(const ModelType * model);
+  /** The input model; a plain itk::Mesh given through ProcessObject::SetInput is named in the error. */
   const ModelType *
   GetInput() const;
   itkSetInputMacro(Image, ImageType);
   itkGetInputMacro(Image, ImageType);
 
-  ModelType *
-  GetOutput();
+  /** Output 0 (GetOutput()) is the moved model; output 1 the transform found, model to image. */
   const DecoratedTransformType *
   GetTransformOutput() const;
   const TransformType *
@@ -119,8 +121,8 @@ public:
   /** The boundary search: set its surface parameters for the image's modality. */
   itkGetModifiableObjectMacro(BoundarySearch, SearchType);
 
-  /** The filter's own time and that of the objects it owns or was given (the boundary search, the initial transform),
-   * so that changing one of them through its accessor re-runs the filter. */
+  /** The filter's own time and that of the boundary search it owns, so that changing the search through its
+   * accessor re-runs the filter. */
   ModifiedTimeType
   GetMTime() const override;
 
@@ -157,9 +159,9 @@ public:
   /** True when a stage of the last run stopped at MaximumIterationsPerStage rather than by convergence. */
   itkGetConstMacro(ReachedIterationLimit, bool);
 
-  void
-  SetInitialTransform(const TransformType * transform);
-  itkGetConstObjectMacro(InitialTransform, TransformType);
+  /** The model's start pose (optional; the identity when not set): a named, decorated input "InitialTransform",
+   * so that a change of the transform's parameters re-runs the registration through the pipeline. */
+  itkSetGetDecoratedObjectInputMacro(InitialTransform, TransformType);
 
   /** State for observers of IterationEvent. */
   itkGetConstMacro(CurrentStage, StageType);
@@ -188,23 +190,22 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  typename SearchType::Pointer         m_BoundarySearch;
-  CriterionType                        m_Criterion{ CriterionType::Symmetric };
-  StageType                            m_FinalStage{ StageType::Affine };
-  unsigned int                         m_MaximumIterationsPerStage{ 50 };
-  double                               m_ConvergenceTolerance{ 0.05 };
-  std::array<double, 3>                m_StageExtentScale{ { 1.0, 0.8, 0.6 } };
-  typename TransformType::ConstPointer m_InitialTransform;
-  StageType                            m_CurrentStage{ StageType::Rigid };
-  unsigned int                         m_CurrentIteration{ 0 };
-  unsigned int                         m_TotalIterations{ 0 };
-  SizeValueType                        m_NumberOfMatches{ 0 };
-  double                               m_MeanMatchDistance{ 0.0 };
-  bool                                 m_HasBasePlane{ false };
-  Point<double, 3>                     m_BasePlanePoint;
-  Vector<double, 3>                    m_BasePlaneNormal;
-  double                               m_BasePlaneWeight{ 1.0 };
-  bool                                 m_ReachedIterationLimit{ false };
+  typename SearchType::Pointer m_BoundarySearch;
+  CriterionType                m_Criterion{ CriterionType::Symmetric };
+  StageType                    m_FinalStage{ StageType::Affine };
+  unsigned int                 m_MaximumIterationsPerStage{ 50 };
+  double                       m_ConvergenceTolerance{ 0.05 };
+  std::array<double, 3>        m_StageExtentScale{ { 1.0, 0.8, 0.6 } };
+  StageType                    m_CurrentStage{ StageType::Rigid };
+  unsigned int                 m_CurrentIteration{ 0 };
+  unsigned int                 m_TotalIterations{ 0 };
+  SizeValueType                m_NumberOfMatches{ 0 };
+  double                       m_MeanMatchDistance{ 0.0 };
+  bool                         m_HasBasePlane{ false };
+  Point<double, 3>             m_BasePlanePoint;
+  Vector<double, 3>            m_BasePlaneNormal;
+  double                       m_BasePlaneWeight{ 1.0 };
+  bool                         m_ReachedIterationLimit{ false };
 };
 } // namespace itk
 

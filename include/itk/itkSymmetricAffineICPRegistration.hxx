@@ -31,10 +31,9 @@ template <typename TImage>
 SymmetricAffineICPRegistration<TImage>::SymmetricAffineICPRegistration()
   : m_BoundarySearch(SearchType::New())
 {
-  this->SetNumberOfRequiredInputs(1);
   this->AddRequiredInputName("Image");
+  this->AddOptionalInputName("InitialTransform");
   this->SetNumberOfRequiredOutputs(2);
-  this->SetNthOutput(0, this->MakeOutput(0));
   this->SetNthOutput(1, this->MakeOutput(1));
   m_BasePlanePoint.Fill(0.0);
   m_BasePlaneNormal.Fill(0.0);
@@ -51,14 +50,7 @@ SymmetricAffineICPRegistration<TImage>::MakeOutput(DataObjectPointerArraySizeTyp
     decorated->Set(TransformType::New());
     return decorated.GetPointer();
   }
-  return ModelType::New().GetPointer();
-}
-
-template <typename TImage>
-void
-SymmetricAffineICPRegistration<TImage>::SetInput(const ModelType * model)
-{
-  this->ProcessObject::SetNthInput(0, const_cast<ModelType *>(model));
+  return Superclass::MakeOutput(idx);
 }
 
 template <typename TImage>
@@ -66,13 +58,6 @@ auto
 SymmetricAffineICPRegistration<TImage>::GetInput() const -> const ModelType *
 {
   return ModelType::FromInput(this->ProcessObject::GetInput(0), "registration's input model");
-}
-
-template <typename TImage>
-auto
-SymmetricAffineICPRegistration<TImage>::GetOutput() -> ModelType *
-{
-  return dynamic_cast<ModelType *>(this->ProcessObject::GetOutput(0));
 }
 
 template <typename TImage>
@@ -96,14 +81,6 @@ SymmetricAffineICPRegistration<TImage>::SetBasePlane(const Point<double, 3> & po
   m_BasePlanePoint = point;
   m_BasePlaneNormal = normal / norm;
   m_HasBasePlane = true;
-  this->Modified();
-}
-
-template <typename TImage>
-void
-SymmetricAffineICPRegistration<TImage>::SetInitialTransform(const TransformType * transform)
-{
-  m_InitialTransform = transform;
   this->Modified();
 }
 
@@ -205,20 +182,21 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
                                        << " surface vertices; at least 4 needed");
   }
   const auto original = TetrahedralMeshTopology::GetPositions(input);
-  m_BoundarySearch->SetImage(image);
-  m_BoundarySearch->SetModel(input, topology);
-  const auto & surface = m_BoundarySearch->GetSurfaceVertices();
+  const auto target = m_BoundarySearch->Bind(image, input, topology);
+  // The search runs on this filter's threader, with its number of work units.
+  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  const auto & surface = target.SurfaceVertices;
 
   Estimation::Result current;
-  if (m_InitialTransform)
+  if (const TransformType * initial = this->GetInitialTransform())
   {
     for (unsigned int i = 0; i < 3; ++i)
     {
       for (unsigned int j = 0; j < 3; ++j)
       {
-        current.A(i, j) = m_InitialTransform->GetMatrix()(i, j);
+        current.A(i, j) = initial->GetMatrix()(i, j);
       }
-      current.t(i) = m_InitialTransform->GetOffset()[i];
+      current.t(i) = initial->GetOffset()[i];
     }
   }
   const auto apply = [&original](const Estimation::Result & r) {
@@ -238,8 +216,16 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
     m_CurrentStage = static_cast<StageType>(stage);
     for (m_CurrentIteration = 0; m_CurrentIteration < m_MaximumIterationsPerStage; ++m_CurrentIteration)
     {
-      const auto           normals = topology.ComputeVertexNormals(positions);
-      const auto           matches = m_BoundarySearch->Search(positions, normals, m_StageExtentScale[stage]);
+      if (this->GetAbortGenerateData())
+      {
+        ProcessAborted e(__FILE__, __LINE__);
+        e.SetDescription("SymmetricAffineICPRegistration aborted at stage " + std::to_string(stage) + ", iteration " +
+                         std::to_string(m_CurrentIteration));
+        throw e;
+      }
+      const auto normals = topology.ComputeVertexNormals(positions);
+      const auto matches =
+        m_BoundarySearch->Search(target, positions, normals, m_StageExtentScale[stage], this->GetMultiThreader());
       std::vector<Vector3> m, d;
       std::vector<double>  w;
       double               distance = 0.0;
@@ -318,6 +304,9 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
       current = next;
       positions = moved;
       ++m_TotalIterations;
+      // Progress by the iteration budget: a stage that converges early jumps to the next stage's start.
+      this->UpdateProgress(static_cast<float>((stage + (m_CurrentIteration + 1.0) / m_MaximumIterationsPerStage) /
+                                              (static_cast<double>(m_FinalStage) + 1.0)));
       this->InvokeEvent(IterationEvent());
       if (change < m_ConvergenceTolerance)
       {
@@ -329,6 +318,7 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
       }
     }
   }
+  this->UpdateProgress(1.0f);
   ModelType * output = this->GetOutput();
   output->DeepCopy(input);
   output->SetBufferedRegionToLargestPossibleRegion();
@@ -337,7 +327,7 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
     output->SetPoint(v, positions[v]);
   }
   auto transform = SymmetricAffineICPRegistrationDetail::ToTransform(current.A, current.t);
-  const_cast<DecoratedTransformType *>(this->GetTransformOutput())->Set(transform);
+  static_cast<DecoratedTransformType *>(this->ProcessObject::GetOutput(1))->Set(transform);
 }
 
 template <typename TImage>
@@ -345,12 +335,7 @@ ModifiedTimeType
 SymmetricAffineICPRegistration<TImage>::GetMTime() const
 {
   ModifiedTimeType t = Superclass::GetMTime();
-  t = std::max(t, m_BoundarySearch->GetMTime());
-  if (m_InitialTransform)
-  {
-    t = std::max(t, m_InitialTransform->GetMTime());
-  }
-  return t;
+  return std::max(t, m_BoundarySearch->GetMTime());
 }
 
 template <typename TImage>
@@ -364,6 +349,7 @@ SymmetricAffineICPRegistration<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
      << m_BasePlaneNormal << ", weight " << m_BasePlaneWeight << ")" << std::endl;
+  os << indent << "InitialTransform: " << (this->GetInitialTransform() ? "set" : "none (identity)") << std::endl;
   os << indent << "StageExtentScale: " << m_StageExtentScale[0] << ", " << m_StageExtentScale[1] << ", "
      << m_StageExtentScale[2] << std::endl;
   m_BoundarySearch->Print(os, indent.GetNextIndent());

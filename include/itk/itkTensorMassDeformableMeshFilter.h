@@ -273,6 +273,7 @@ private:
     std::vector<char>                               Base;            // vertices tagged Base
     std::vector<Matrix3>                            InverseDiagonal; // K_vv^-1
     bool                                            ImageForces{ false };
+    typename SearchType::Target                     Search; // bound when ImageForces
   };
   /** Checks the inputs, assembles the stiffness at the rest shape, and sets the start positions. */
   void

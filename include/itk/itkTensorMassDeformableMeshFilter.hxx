@@ -220,10 +220,11 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(const Problem & pr
   {
     positions[v] = ModelType::PointType(problem.X[v].data());
   }
-  const auto   normals = problem.Topology.ComputeVertexNormals(positions);
-  const auto   matches = m_BoundarySearch->Search(positions, normals, extentScale);
-  const auto & surface = m_BoundarySearch->GetSurfaceVertices();
-  const auto & regions = m_BoundarySearch->GetSurfaceVertexRegions();
+  const auto normals = problem.Topology.ComputeVertexNormals(positions);
+  const auto matches =
+    m_BoundarySearch->Search(problem.Search, positions, normals, extentScale, this->GetMultiThreader());
+  const auto & surface = problem.Search.SurfaceVertices;
+  const auto & regions = problem.Search.VertexRegion;
   m_NumberOfMatches = 0;
   m_MeanMatchDistance = 0.0;
   for (SizeValueType s = 0; s < surface.size(); ++s)
@@ -329,7 +330,7 @@ TensorMassDeformableMeshFilter<TImage>::EstimateStableTimeStep(const Problem &  
     {
       regionScale = std::max(regionScale, r.second.External);
     }
-    external += m_ExternalWeight * m_BoundarySearch->GetMaximumWeight() * regionScale;
+    external += m_ExternalWeight * m_BoundarySearch->GetMaximumWeight(problem.Search) * regionScale;
   }
   m_StableTimeStep = 2.0 / std::sqrt(m_Preconditioning ? lambda + external : lambda * (1.0 + external));
 }
@@ -571,8 +572,9 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   this->Prepare(input, problem);
   if (problem.ImageForces)
   {
-    m_BoundarySearch->SetImage(this->GetImage());
-    m_BoundarySearch->SetModel(input, problem.Topology);
+    problem.Search = m_BoundarySearch->Bind(this->GetImage(), input, problem.Topology);
+    // The search runs on this filter's threader, with its number of work units.
+    this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   }
   if (m_SolverMode == SolverModeType::Static)
   {

@@ -107,12 +107,11 @@ BM_BoundarySearch_Module(benchmark::State & state)
     p = start->TransformPoint(p);
   const auto normals = topology.ComputeVertexNormals(positions);
   auto       search = SearchType::New();
-  search->SetImage(d.frame->GetOutput());
-  search->SetModel(d.model, topology);
+  const auto target = search->Bind(d.frame->GetOutput(), d.model, topology);
   Configure(search, Modality::BrightBlood, 20.0);
   for (auto _ : state)
   {
-    auto matches = search->Search(positions, normals);
+    auto matches = search->Search(target, positions, normals);
     benchmark::DoNotOptimize(matches.data());
   }
   state.counters["surface_vertices"] = topology.GetSurfaceVertices().size();
