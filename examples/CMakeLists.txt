@@ -1,6 +1,7 @@
 # One example program per stage, plus the end-to-end job the README runs.
 set(DBM_EXAMPLES
   ModelInfo
+  GenerateModel
   FillLabels
   CardiacModelDemo
   GeneratePhantom

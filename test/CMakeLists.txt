@@ -114,6 +114,15 @@ if(DBM_BUILD_EXAMPLES)
             -DMODEL_INFO=$<TARGET_FILE:ModelInfo>
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/register-model -P ${CMAKE_CURRENT_SOURCE_DIR}/programs/RunRegisterModel.cmake)
   set_tests_properties(RegisterModel.ReportsEveryIterationAndModelInfoTheCavity PROPERTIES TIMEOUT 600)
+  # The generic model with its options: the default geometry's exact cavity and wall (117.29 and 142.48 mL).
+  add_test(NAME GenerateModel.WritesTheModelAndItsExactVolumes
+    COMMAND GenerateModel ${CMAKE_CURRENT_BINARY_DIR}/generated-model.vtu --cells 6 8 2 --zoning levels)
+  set_tests_properties(GenerateModel.WritesTheModelAndItsExactVolumes PROPERTIES
+    PASS_REGULAR_EXPRESSION "tetrahedra: [0-9]+\nexact cavity volume: 117\.28[0-9]* mL\nexact myocardium volume: 142\.48[0-9]* mL")
+  add_test(NAME GenerateModel.AnEpicardiumInsideTheEndocardiumIsAnError
+    COMMAND GenerateModel ${CMAKE_CURRENT_BINARY_DIR}/unused.vtu --epicardium 20 60)
+  set_tests_properties(GenerateModel.AnEpicardiumInsideTheEndocardiumIsAnError PROPERTIES
+    PASS_REGULAR_EXPRESSION "GenerateModel: .*epicardium 20")
   # A value that is not a number is an error that names the option (atof read "abc" as 0).
   add_test(NAME ExampleOptions.NotANumberNamesTheOption COMMAND GeneratePhantom --ef abc --output-dir unused)
   add_test(NAME ExampleOptions.CountOutOfRangeNamesTheOption
