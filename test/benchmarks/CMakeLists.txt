@@ -9,3 +9,8 @@ foreach(bench ${DBM_BENCHMARKS})
   target_compile_options(${bench} PRIVATE ${DBM_WARNING_FLAGS})
   target_include_directories(${bench} PRIVATE ${PROJECT_SOURCE_DIR}/test)
 endforeach()
+# The baselines a user would otherwise call: VTK's probe filter and its ICP (benchmarks may link VTK's filters;
+# the library keeps VTK for file IO only).
+find_package(VTK 9 REQUIRED COMPONENTS FiltersCore CommonDataModel CommonCore)
+target_link_libraries(bench_rasterizer PRIVATE VTK::FiltersCore VTK::CommonDataModel VTK::CommonCore)
+target_link_libraries(bench_registration PRIVATE VTK::CommonDataModel VTK::CommonCore)

@@ -15,8 +15,9 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-// MeshToImageRasterizer against (a) a per-tetrahedron bounding-box barycentric test and (b) per-voxel point
-// location through a uniform-grid cell locator (as a VTK probe filter does), on the 11,934-tetrahedron
+// MeshToImageRasterizer against (a) a per-tetrahedron bounding-box barycentric test, (b) per-voxel point
+// location through a uniform-grid cell locator (as a VTK probe filter does) and (c) what a user would call
+// instead: VTK's vtkProbeFilter of a cell-id array onto the grid (threaded by vtkSMPTools), on the 11,934-tetrahedron
 // generic model (26 x 26 x 3 cells) in a 256x256x18
 // (1.3 x 1.3 x 6 mm) and a 256^3 (0.5 mm) grid, with 1 and 2 threads.
 // Arguments: grid (0: 256x256x18, 1: 256^3), threads.
@@ -28,6 +29,17 @@
 
 #include "itkMultiThreaderBase.h"
 #include "itkImageRegionIteratorWithIndex.h"
+
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkImageData.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkProbeFilter.h"
+#include "vtkSMPTools.h"
+#include "vtkUnstructuredGrid.h"
 
 #include <benchmark/benchmark.h>
 
@@ -98,6 +110,11 @@ BM_Rasterizer_Module(benchmark::State & state)
     rasterizer->Update();
     benchmark::DoNotOptimize(rasterizer->GetOutput()->GetBufferPointer());
   }
+  const auto & buffer = *rasterizer->GetOutput()->GetPixelContainer();
+  double       inside = 0;
+  for (itk::SizeValueType i = 0; i < buffer.Size(); ++i)
+    inside += buffer[i] >= 0;
+  state.counters["inside_voxels"] = inside; // the same centres as the probe's valid mask, up to ties on faces
 }
 
 // (a) For each tetrahedron, every voxel centre of its bounding box tested by barycentric coordinates;
@@ -237,6 +254,61 @@ BM_Rasterizer_CellLocator(benchmark::State & state)
     benchmark::DoNotOptimize(grid->GetBufferPointer());
   }
 }
+// (c) vtkProbeFilter: the model as a vtkUnstructuredGrid with its cell ids as cell data, probed at every voxel
+// centre of the same grid (vtkImageData with the same origin and spacing; the grid is axis-aligned). The probe
+// gives each centre the id of the cell it finds there (its own cell locator), the valid mask says which were
+// inside. Its output is a new image per run, as it is for a user. The inside counts differ by the centres on the
+// model's boundary: the thin grid has a slice exactly on the base plane, which VTK takes in and the module's
+// half-open rule leaves outside (so that abutting meshes claim each centre once).
+void
+BM_Rasterizer_VTKProbeFilter(benchmark::State & state)
+{
+  auto                        grid = Grid(static_cast<int>(state.range(0)));
+  const auto                  p = itk::TetrahedralMeshTopology::GetPositions(Model());
+  const auto                  tets = Model()->GetTetrahedra();
+  vtkNew<vtkPoints>           points;
+  vtkNew<vtkUnstructuredGrid> mesh;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(p.size()));
+  for (vtkIdType v = 0; v < static_cast<vtkIdType>(p.size()); ++v)
+    points->SetPoint(v, p[v][0], p[v][1], p[v][2]);
+  mesh->SetPoints(points);
+  mesh->Allocate(static_cast<vtkIdType>(tets.size()));
+  vtkNew<vtkIntArray> ids;
+  ids->SetName("TetrahedronId");
+  ids->SetNumberOfTuples(static_cast<vtkIdType>(tets.size()));
+  for (vtkIdType c = 0; c < static_cast<vtkIdType>(tets.size()); ++c)
+  {
+    const vtkIdType cell[4] = { static_cast<vtkIdType>(tets[c][0]),
+                                static_cast<vtkIdType>(tets[c][1]),
+                                static_cast<vtkIdType>(tets[c][2]),
+                                static_cast<vtkIdType>(tets[c][3]) };
+    mesh->InsertNextCell(VTK_TETRA, 4, cell);
+    ids->SetValue(c, static_cast<int>(c));
+  }
+  mesh->GetCellData()->AddArray(ids);
+  vtkNew<vtkImageData> image;
+  const auto           size = grid->GetLargestPossibleRegion().GetSize();
+  image->SetDimensions(static_cast<int>(size[0]), static_cast<int>(size[1]), static_cast<int>(size[2]));
+  image->SetOrigin(grid->GetOrigin()[0], grid->GetOrigin()[1], grid->GetOrigin()[2]);
+  image->SetSpacing(grid->GetSpacing()[0], grid->GetSpacing()[1], grid->GetSpacing()[2]);
+  vtkSMPTools::Initialize(static_cast<int>(state.range(1)));
+  vtkNew<vtkProbeFilter> probe;
+  probe->SetInputData(image);
+  probe->SetSourceData(mesh);
+  for (auto _ : state)
+  {
+    probe->Modified();
+    probe->Update();
+    benchmark::DoNotOptimize(probe->GetOutput()->GetPointData()->GetArray("TetrahedronId"));
+  }
+  auto * mask = probe->GetOutput()->GetPointData()->GetArray(probe->GetValidPointMaskArrayName());
+  double inside = 0;
+  for (vtkIdType i = 0; mask && i < mask->GetNumberOfTuples(); ++i)
+    inside += mask->GetTuple1(i) != 0;
+  state.counters["inside_voxels"] = inside;
+  state.SetLabel(std::string("vtkSMPTools ") + vtkSMPTools::GetBackend());
+}
 } // namespace
 
 // The same arguments for the module and each baseline: (grid, threads).
@@ -249,5 +321,6 @@ SameArguments(benchmark::internal::Benchmark * b)
 BENCHMARK(BM_Rasterizer_Module)->Apply(SameArguments);
 BENCHMARK(BM_Rasterizer_BoundingBox)->Apply(SameArguments);
 BENCHMARK(BM_Rasterizer_CellLocator)->Apply(SameArguments);
+BENCHMARK(BM_Rasterizer_VTKProbeFilter)->Apply(SameArguments);
 
 BENCHMARK_MAIN();

@@ -178,7 +178,7 @@ BM_TensorMassFit_Module(benchmark::State & state)
   auto         frame = Frame(Modality::BrightBlood);
   itk::Size<3> full = { { 256, 256, 18 } };
   frame->SetSizeKeepingCentre(full);
-  frame->Update();
+  frame->UpdateLargestPossibleRegion(); // its requested region is still the first, smaller grid's
   auto source = itk::LeftVentricleModelSource::New();
   source->Update();
   auto registration = Register(source->GetOutput(),
