@@ -10,6 +10,7 @@ set(DeformableBiomechanicalModels_SRCS
   itkMyocardialStrainFilter.cxx
   itkCineStudyIndex.cxx
   itkImageFileIntegrity.cxx
+  itkHugePageAdvice.cxx
   itkVTKFileScreening.cxx
   itkVTKUnstructuredGridConversion.cxx
   itkBiomechanicalModelFileReader.cxx

@@ -16,6 +16,7 @@
  *
  *=========================================================================*/
 #include "dbmTestHelpers.h"
+#include "itkHugePageAdvice.h"
 #include "itkVoronoiLabelFill.h"
 
 #include "itkDanielssonDistanceMapImageFilter.h"
@@ -26,7 +27,9 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <memory>
 #include <random>
+#include <vector>
 
 using itk::SizeValueType;
 
@@ -351,4 +354,26 @@ TEST(VoronoiLabelFill, AnInputBufferedOnlyInPartIsAnError)
   EXPECT_EQ(five, 64u);
   EXPECT_EQ(filter->GetOutput()->GetBufferedRegion(), whole->GetLargestPossibleRegion());
   EXPECT_EQ(filter->GetDistanceMap()->GetBufferedRegion(), whole->GetLargestPossibleRegion());
+}
+
+TEST(HugePageAdvice, AdvisesTheAlignedInteriorOfLargeBuffersAndKeepsTheirContents)
+{
+  EXPECT_FALSE(itk::HugePageAdvice::Advise(nullptr, itk::SizeValueType(64) << 20));
+  std::vector<unsigned char> small(1 << 20);
+  EXPECT_FALSE(itk::HugePageAdvice::Advise(small.data(), small.size())); // below MinimumBytes: left alone
+  // A large buffer, advised before its first write (as the filters do), then written and read back.
+  const itk::SizeValueType         bytes = itk::HugePageAdvice::MinimumBytes * 2 + 12345;
+  std::unique_ptr<unsigned char[]> buffer(new unsigned char[bytes]);
+  const bool                       advised = itk::HugePageAdvice::Advise(buffer.get(), bytes);
+#if defined(__linux__)
+  EXPECT_TRUE(advised) << "madvise(MADV_HUGEPAGE) refused on a 2 MB-aligned interior";
+#else
+  EXPECT_FALSE(advised);
+#endif
+  for (itk::SizeValueType i = 0; i < bytes; ++i)
+    buffer[i] = static_cast<unsigned char>(i * 131 + 7);
+  itk::SizeValueType wrong = 0;
+  for (itk::SizeValueType i = 0; i < bytes; ++i)
+    wrong += buffer[i] != static_cast<unsigned char>(i * 131 + 7);
+  EXPECT_EQ(wrong, 0u);
 }

@@ -20,13 +20,17 @@
 
 #include "itkVoronoiLabelFill.h"
 
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
+#include "itkHugePageAdvice.h"
+#include "itkImageScanlineConstIterator.h"
+#include "itkImageScanlineIterator.h"
 #include "itkMultiThreaderBase.h"
 #include "itkProgressReporter.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 namespace itk
@@ -139,23 +143,41 @@ VoronoiLabelFill<TLabelImage, TMaskImage>::GenerateData()
     itkExceptionMacro("the image has " << numberOfPixels << " voxels; at most "
                                        << std::numeric_limits<FeatureType>::max() - 1 << " are supported");
   }
-  constexpr double infinity = std::numeric_limits<double>::infinity();
+  constexpr double    infinity = std::numeric_limits<double>::infinity();
+  MultiThreaderBase * threader = this->GetMultiThreader();
+  threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  // Contiguous ranges of voxels, several per work unit, for the passes that read or write every voxel once.
+  const SizeValueType rangeLength =
+    std::max<SizeValueType>(4096, numberOfPixels / (8 * this->GetNumberOfWorkUnits() + 1));
+  const SizeValueType numberOfRanges = (numberOfPixels + rangeLength - 1) / rangeLength;
   // Per voxel: the nearest seed found so far (linear index; NoFeature for none) and its squared distance over
-  // the axes processed so far. 32-bit features halve the memory traffic of the strided passes.
-  std::vector<FeatureType> feature(numberOfPixels, NoFeature);
-  std::vector<double>      distance2(numberOfPixels, infinity);
-  const LabelType *        labels = input->GetBufferPointer(); // buffered region == region (checked above)
+  // the axes processed so far. 32-bit features halve the memory traffic of the strided passes. Left
+  // uninitialised here, advised to huge pages and filled by the threads: first touching some 200 MB (256^3) in
+  // 4 KB pages, one thread at a time, took most of the filter's time.
+  std::unique_ptr<FeatureType[]> featureBuffer(new FeatureType[numberOfPixels]);
+  std::unique_ptr<double[]>      distanceBuffer(new double[numberOfPixels]);
+  FeatureType * const            feature = featureBuffer.get();
+  double * const                 distance2 = distanceBuffer.get();
+  HugePageAdvice::Advise(feature, numberOfPixels * sizeof(FeatureType));
+  HugePageAdvice::Advise(distance2, numberOfPixels * sizeof(double));
+  const LabelType * labels = input->GetBufferPointer(); // buffered region == region (checked above)
   {
-    SizeValueType seeds = 0;
-    for (SizeValueType i = 0; i < numberOfPixels; ++i)
-    {
-      if (labels[i] != m_BackgroundValue)
-      {
-        feature[i] = static_cast<FeatureType>(i);
-        distance2[i] = 0.0;
-        ++seeds;
-      }
-    }
+    std::atomic<SizeValueType> seeds{ 0 };
+    threader->ParallelizeArray(
+      0,
+      numberOfRanges,
+      [&](SizeValueType r) {
+        SizeValueType found = 0;
+        for (SizeValueType i = r * rangeLength; i < std::min(numberOfPixels, (r + 1) * rangeLength); ++i)
+        {
+          const bool seed = labels[i] != m_BackgroundValue;
+          feature[i] = seed ? static_cast<FeatureType>(i) : NoFeature;
+          distance2[i] = seed ? 0.0 : infinity;
+          found += seed;
+        }
+        seeds += found;
+      },
+      nullptr);
     if (seeds == 0)
     {
       itkExceptionMacro("the label image has no labelled voxel: every voxel equals the background value "
@@ -254,8 +276,6 @@ VoronoiLabelFill<TLabelImage, TMaskImage>::GenerateData()
         line += count;
       }
     };
-    MultiThreaderBase * threader = this->GetMultiThreader();
-    threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
     const SizeValueType chunk =
       blockSize * std::max<SizeValueType>(1, numberOfLines / (blockSize * (8 * this->GetNumberOfWorkUnits() + 1)));
     const SizeValueType numberOfChunks = (numberOfLines + chunk - 1) / chunk;
@@ -269,29 +289,44 @@ VoronoiLabelFill<TLabelImage, TMaskImage>::GenerateData()
   }
 
   this->AllocateOutputs(); // both outputs' requested regions are the whole grid (EnlargeOutputRequestedRegion)
-  const double                           maximum2 = m_MaximumDistance * m_MaximumDistance;
-  ImageRegionIterator<LabelImageType>    ot(output, region);
-  ImageRegionIterator<DistanceImageType> dt(distanceMap, region);
-  SizeValueType                          i = 0;
-  if (mask != nullptr)
-  {
-    ImageRegionConstIterator<MaskImageType> mt(mask, region);
-    for (ot.GoToBegin(), dt.GoToBegin(), mt.GoToBegin(); !ot.IsAtEnd(); ++ot, ++dt, ++mt, ++i)
-    {
-      const bool fill =
-        mt.Get() != NumericTraits<typename MaskImageType::PixelType>::ZeroValue() && distance2[i] <= maximum2;
-      ot.Set(fill ? labels[feature[i]] : labels[i]);
-      dt.Set(static_cast<float>(std::sqrt(distance2[i])));
-    }
-  }
-  else
-  {
-    for (ot.GoToBegin(), dt.GoToBegin(); !ot.IsAtEnd(); ++ot, ++dt, ++i)
-    {
-      ot.Set(distance2[i] <= maximum2 ? labels[feature[i]] : labels[i]);
-      dt.Set(static_cast<float>(std::sqrt(distance2[i])));
-    }
-  }
+  HugePageAdvice::Advise(output->GetBufferPointer(), numberOfPixels * sizeof(LabelType));
+  HugePageAdvice::Advise(distanceMap->GetBufferPointer(), numberOfPixels * sizeof(float));
+  const double maximum2 = m_MaximumDistance * m_MaximumDistance;
+  // Written by the threads, line by line: the outputs are first touched in parallel too. A voxel's linear index
+  // is its offset in the input's buffer, which holds exactly the region (checked above).
+  threader->template ParallelizeImageRegion<ImageDimension>(
+    region,
+    [&](const typename LabelImageType::RegionType & piece) {
+      ImageScanlineIterator<LabelImageType>     ot(output, piece);
+      ImageScanlineIterator<DistanceImageType>  dt(distanceMap, piece);
+      ImageScanlineConstIterator<MaskImageType> mt;
+      if (mask != nullptr)
+      {
+        mt = ImageScanlineConstIterator<MaskImageType>(mask, piece);
+      }
+      while (!ot.IsAtEnd())
+      {
+        SizeValueType i = static_cast<SizeValueType>(input->ComputeOffset(ot.GetIndex()));
+        for (; !ot.IsAtEndOfLine(); ++ot, ++dt, ++i)
+        {
+          bool fill = distance2[i] <= maximum2;
+          if (mask != nullptr)
+          {
+            fill = fill && mt.Get() != NumericTraits<typename MaskImageType::PixelType>::ZeroValue();
+            ++mt;
+          }
+          ot.Set(fill ? labels[feature[i]] : labels[i]);
+          dt.Set(static_cast<float>(std::sqrt(distance2[i])));
+        }
+        ot.NextLine();
+        dt.NextLine();
+        if (mask != nullptr)
+        {
+          mt.NextLine();
+        }
+      }
+    },
+    nullptr);
 }
 
 template <typename TLabelImage, typename TMaskImage>
