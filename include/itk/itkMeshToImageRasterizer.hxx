@@ -282,6 +282,7 @@ MeshToImageRasterizer<TOutputImage>::PrintSelf(std::ostream & os, Indent indent)
      << std::endl;
   os << indent << "ReferenceImage: " << this->GetReferenceImage() << std::endl;
   os << indent << "Size: " << m_Size << ", Spacing: " << m_Spacing << ", Origin: " << m_Origin << std::endl;
+  os << indent << "Direction: " << m_Direction << std::endl;
 }
 } // namespace itk
 

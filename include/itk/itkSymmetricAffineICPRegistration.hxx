@@ -352,6 +352,9 @@ SymmetricAffineICPRegistration<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "InitialTransform: " << (this->GetInitialTransform() ? "set" : "none (identity)") << std::endl;
   os << indent << "StageExtentScale: " << m_StageExtentScale[0] << ", " << m_StageExtentScale[1] << ", "
      << m_StageExtentScale[2] << std::endl;
+  os << indent << "Last run: " << m_TotalIterations << " iterations, " << m_NumberOfMatches << " matches at "
+     << m_MeanMatchDistance << " mm" << (m_ReachedIterationLimit ? ", a stage at its iteration limit" : "")
+     << std::endl;
   m_BoundarySearch->Print(os, indent.GetNextIndent());
 }
 } // namespace itk
