@@ -15,13 +15,18 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-// CardiacModelDemo: the README's main job, on built-in data only. It grows as the stages land; today it
+// CardiacModelDemo: the single-frame stages on built-in data only (the README's main job is
+// CardiacMotionAnalysis on the phantom; this is the earlier demo, kept as a quick check of each stage). It
 //  1. builds the generic left-ventricle model (section 2) and writes it as model.vtu (ParaView shows its AHA
 //     segments, fibres and surface tags by name), checking its volumes against the analytic ones;
 //  2. renders the beating phantom as a bright-blood cine MR (bFFE grid, Rician noise) at end-diastole and
 //     end-systole (ed.nii.gz, es.nii.gz) and prints its exact volumes and ejection fraction;
 //  3. samples the phantom's tissue labels sparsely (one voxel in 36 per slice), fills them back with the exact
-//     Voronoi fill of section 4.1.1 and reports how many voxels get their true label.
+//     Voronoi fill of section 4.1.1 and reports how many voxels get their true label;
+//  4. fits the generic model to ED and to ES independently (affine ICP from the phantom's axes, then the
+//     tensor-mass deformation), writes fitted-ed.vtu and fitted-es.vtu, checks the ED cavity within 5 % and
+//     reports the ejection fraction of the two fits (not checked: an independently fitted generic wall cannot
+//     thicken, which is why TrackModel and CardiacMotionAnalysis track the cycle from the ED fit instead).
 
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkCardiacPhantomImageSource.h"
@@ -52,9 +57,12 @@ main(int argc, char * argv[])
     if (std::strcmp(argv[i], "--help") == 0)
     {
       std::cout << "Usage: " << argv[0] << " [--output-dir DIR]\n"
-                << "  Runs the module's stages on built-in data (generic model, phantom) and writes model.vtu,\n"
-                << "  ed.nii.gz, es.nii.gz, sparse-labels.nii.gz and filled-labels.nii.gz to DIR (default\n"
-                << "  demo-output). Exits non-zero if a result disagrees with the known exact value.\n";
+                << "  Runs the single-frame stages on built-in data (generic model, phantom): the model, the\n"
+                << "  phantom at ED and ES, a Voronoi fill of sparse labels, and independent ICP + tensor-mass\n"
+                << "  fits of ED and ES. Writes model.vtu, ed.nii.gz, es.nii.gz, sparse-labels.nii.gz,\n"
+                << "  filled-labels.nii.gz, fitted-ed.vtu and fitted-es.vtu to DIR (default demo-output).\n"
+                << "  Exits non-zero if a checked result (volumes, fill, ED fit within 5 %) disagrees with\n"
+                << "  the known exact value. The whole cycle: CardiacMotionAnalysis --phantom bffe.\n";
       return 0;
     }
     if (std::strcmp(argv[i], "--output-dir") == 0 && i + 1 < argc)
@@ -205,8 +213,8 @@ main(int argc, char * argv[])
       }
     }
     // ES is fitted here directly from the generic model, whose wall cannot thicken under the affine stage; the
-    // paper tracks it from the ED fit instead (section 5, TemporalMeshTracker, still to come), so this EF is
-    // reported, not checked.
+    // paper tracks it from the ED fit instead (section 5, TemporalMeshTracker, as CardiacMotionAnalysis does), so this
+    // EF is reported, not checked.
     const double ef = (fitted[0] - fitted[1]) / fitted[0];
     std::cout << "ejection fraction from the two independent fits: " << ef << " (exact "
               << phantom->GetTrueEjectionFraction() << ")\n";
