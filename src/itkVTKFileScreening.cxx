@@ -1224,6 +1224,7 @@ private:
           offsets.push_back(value);
         }
         this->CheckOffsets(offsets);
+        this->NoteCellIds(array.Piece, m_LastOffsets, offsets.empty() ? 0 : offsets.back());
       }
       return;
     }
@@ -1251,6 +1252,7 @@ private:
                    std::to_string(available) + " bytes");
       }
       this->CheckDataSize(array, static_cast<Int>(size));
+      this->NoteConnectivityBytes(array, static_cast<Int>(size));
       // All of the data, decoded: VTK's reader gives up part-way through a short or badly encoded block.
       data = this->BlockBytes(array, word + static_cast<Int>(size)).substr(static_cast<std::size_t>(word));
       if (data.size() < size)
@@ -1280,8 +1282,10 @@ private:
                    std::to_string(blockSize) + " bytes (last " + std::to_string(lastSize) + ") in a file of " +
                    std::to_string(available) + " bytes");
       }
-      this->CheckDataSize(
-        array, blocks == 0 ? 0 : static_cast<Int>((blocks - 1) * blockSize + (lastSize != 0 ? lastSize : blockSize)));
+      const Int decoded =
+        blocks == 0 ? 0 : static_cast<Int>((blocks - 1) * blockSize + (lastSize != 0 ? lastSize : blockSize));
+      this->CheckDataSize(array, decoded);
+      this->NoteConnectivityBytes(array, decoded);
       const Int headerSize = (3 + static_cast<Int>(blocks)) * word;
       header = this->BlockBytes(array, headerSize);
       if (static_cast<Int>(header.size()) < headerSize)
@@ -1351,6 +1355,37 @@ private:
         v > static_cast<std::uint64_t>(MaximumCount) && (v >> 63) == 0 ? MaximumCount + 1 : static_cast<Int>(v);
     }
     this->CheckOffsets(offsets);
+    this->NoteCellIds(array.Piece, m_LastOffsets, offsets.empty() ? 0 : offsets.back());
+  }
+
+  // A piece's binary connectivity must hold exactly the ids its offsets use, whichever of the two comes first:
+  // VTK 9.1 reads the ids the offsets say from the connectivity and crashed on one with no compressed blocks.
+  void
+  NoteCellIds(std::size_t piece, std::map<std::size_t, Int> & into, Int ids)
+  {
+    into[piece] = ids;
+    const auto held = m_ConnectivityIds.find(piece);
+    const auto used = m_LastOffsets.find(piece);
+    if (held != m_ConnectivityIds.end() && used != m_LastOffsets.end() && held->second != used->second)
+    {
+      this->Fail("the connectivity holds " + std::to_string(held->second) + " point ids; the cell offsets use " +
+                 std::to_string(used->second));
+    }
+  }
+
+  void
+  NoteConnectivityBytes(const XMLArray & array, Int bytes)
+  {
+    const Int valueSize = XMLTypeSize(array.Type);
+    if (array.Parent == "Cells" && array.Name == "connectivity" && valueSize > 0)
+    {
+      if (bytes % valueSize != 0)
+      {
+        this->Fail("the connectivity holds " + std::to_string(bytes) + " bytes, not a whole number of " + array.Type +
+                   " ids");
+      }
+      this->NoteCellIds(array.Piece, m_ConnectivityIds, bytes / valueSize);
+    }
   }
 
   // A block holds exactly its tuples: VTK's reader fails part-way (and leaks) on any other size.
@@ -1558,6 +1593,8 @@ private:
   std::size_t                        m_AppendedStart = std::string::npos;
   std::vector<Int>                   m_PieceCells;
   std::vector<Int>                   m_PiecePoints;
+  std::map<std::size_t, Int>         m_ConnectivityIds; // per piece: ids its binary connectivity holds
+  std::map<std::size_t, Int>         m_LastOffsets;     // per piece: the ids its offsets say the cells use
   std::vector<XMLArray>              m_Arrays;
   Int                                m_Points = 0;
   Int                                m_Cells = 0;

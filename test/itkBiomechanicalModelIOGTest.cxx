@@ -355,6 +355,9 @@ TEST(BiomechanicalModelFileReader, FuzzCorpusGoodFilesReadBadFilesFailClearly)
     { "bad-metadata-nul-line.vtk", { "a METADATA line of POINTS holds a NUL byte", true } },
     { "bad-spaces-after-points.vtk", { "a run of 300 spaces follows POINTS", true } },
     { "bad-component-names-short.vtk", { "is 'OFFSETS vtktypeint64', neither COMPONENT_NAMES nor INFORMATION", true } },
+    // Found by fuzz_BiomechanicalModelFileReader: LZ4 connectivity with no blocks; VTK 9.1 dereferenced a null
+    // block table reading the 8 ids the offsets use.
+    { "bad-xml-connectivity-zero-blocks.vtu", { "the connectivity holds 0 point ids; the cell offsets use 8", true } },
   };
   itk::VTKUnstructuredGridMeshIOFactory::RegisterOneFactory();
   itksys::Directory directory;
