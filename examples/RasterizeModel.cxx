@@ -23,7 +23,7 @@
 #include "dbmStudyIO.h"
 #include "itkBiomechanicalModelFileReader.h"
 #include "itkBiomechanicalModelFileWriter.h"
-#include "itkImageToTetrahedronDataFilter.h"
+#include "itkImageToModelDataFilter.h"
 #include "itkMeshToImageRasterizer.h"
 
 #include "itkImageFileIntegrity.h"
@@ -145,7 +145,7 @@ main(int argc, char * argv[])
 
     if (!statistic.empty())
     {
-      using AssignType = itk::ImageToTetrahedronDataFilter<ImageType>;
+      using AssignType = itk::ImageToModelDataFilter<ImageType>;
       auto assign = AssignType::New();
       assign->SetInput(modelReader->GetOutput());
       assign->SetImage(image);

@@ -20,7 +20,7 @@ set(DeformableBiomechanicalModels_SRCS
   itkVTKUnstructuredGridMeshIOFactory.cxx
   itkMeshToImageRasterizer.cxx
   itkCardiacPhantomImageSource.cxx
-  itkImageToTetrahedronDataFilter.cxx
+  itkImageToModelDataFilter.cxx
   itkSymmetricAffineICPRegistration.cxx
   itkTensorMassDeformableMeshFilter.cxx
   itkTemporalMeshTracker.cxx

@@ -11,7 +11,7 @@ set(DBM_GTESTS
   itkLeftVentricleModelSourceGTest.cxx
   itkCardiacPhantomGTest.cxx
   itkMeshToImageRasterizerGTest.cxx
-  itkImageToTetrahedronDataFilterGTest.cxx
+  itkImageToModelDataFilterGTest.cxx
   itkPointSetTransformEstimationGTest.cxx
   itkSymmetricAffineICPRegistrationGTest.cxx
   itkTensorMassStiffnessGTest.cxx

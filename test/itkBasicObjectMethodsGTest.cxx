@@ -25,7 +25,7 @@
 #include "itkCardiacMotionAnalyzer.h"
 #include "itkCardiacPhantomImageSource.h"
 #include "itkCineImageSeriesReader.h"
-#include "itkImageToTetrahedronDataFilter.h"
+#include "itkImageToModelDataFilter.h"
 #include "itkLeftVentricleInitializer.h"
 #include "itkLeftVentricleModelSource.h"
 #include "itkMeshToImageRasterizer.h"
@@ -130,11 +130,11 @@ TEST(CineImageSeriesReader, BasicObjectMethods)
   DBM_EXERCISE(object, CineImageSeriesReader, ImageSource, "Directory", "SeriesInstanceUID", "SliceSpacingTolerance");
 }
 
-TEST(ImageToTetrahedronDataFilter, BasicObjectMethods)
+TEST(ImageToModelDataFilter, BasicObjectMethods)
 {
-  auto object = itk::ImageToTetrahedronDataFilter<ImageType>::New();
+  auto object = itk::ImageToModelDataFilter<ImageType>::New();
   DBM_EXERCISE(
-    object, ImageToTetrahedronDataFilter, MeshToMeshFilter, "Statistic", "VolumeWeighted", "OutputArrayName");
+    object, ImageToModelDataFilter, ModelAndImageToModelFilter, "Statistic", "VolumeWeighted", "OutputArrayName");
 }
 
 TEST(LeftVentricleInitializer, BasicObjectMethods)
@@ -167,7 +167,7 @@ TEST(SymmetricAffineICPRegistration, BasicObjectMethods)
   auto object = itk::SymmetricAffineICPRegistration<ImageType>::New();
   DBM_EXERCISE(object,
                SymmetricAffineICPRegistration,
-               MeshToMeshFilter,
+               ModelAndImageToModelFilter,
                "Criterion",
                "FinalStage",
                "MaximumIterationsPerStage",
@@ -255,23 +255,20 @@ TEST(CardiacPhantomImageSource, EnumerationsPrintTheirNames)
       { itk::CardiacPhantomImageSourceEnums::Noise::Rician, "itk::CardiacPhantomImageSourceEnums::Noise::Rician" } });
 }
 
-TEST(ImageToTetrahedronDataFilter, EnumerationsPrintTheirNames)
+TEST(ImageToModelDataFilter, EnumerationsPrintTheirNames)
 {
-  ExpectNames<itk::ImageToTetrahedronDataFilterEnums::Statistic>(
-    { { itk::ImageToTetrahedronDataFilterEnums::Statistic::Mean,
-        "itk::ImageToTetrahedronDataFilterEnums::Statistic::Mean" },
-      { itk::ImageToTetrahedronDataFilterEnums::Statistic::Median,
-        "itk::ImageToTetrahedronDataFilterEnums::Statistic::Median" },
-      { itk::ImageToTetrahedronDataFilterEnums::Statistic::MajorityLabel,
-        "itk::ImageToTetrahedronDataFilterEnums::Statistic::MajorityLabel" },
-      { itk::ImageToTetrahedronDataFilterEnums::Statistic::Count,
-        "itk::ImageToTetrahedronDataFilterEnums::Statistic::Count" },
-      { itk::ImageToTetrahedronDataFilterEnums::Statistic::PrincipalDirection,
-        "itk::ImageToTetrahedronDataFilterEnums::Statistic::PrincipalDirection" },
-      { itk::ImageToTetrahedronDataFilterEnums::Statistic::VertexLinear,
-        "itk::ImageToTetrahedronDataFilterEnums::Statistic::VertexLinear" },
-      { itk::ImageToTetrahedronDataFilterEnums::Statistic::VertexNearest,
-        "itk::ImageToTetrahedronDataFilterEnums::Statistic::VertexNearest" } });
+  ExpectNames<itk::ImageToModelDataFilterEnums::Statistic>(
+    { { itk::ImageToModelDataFilterEnums::Statistic::Mean, "itk::ImageToModelDataFilterEnums::Statistic::Mean" },
+      { itk::ImageToModelDataFilterEnums::Statistic::Median, "itk::ImageToModelDataFilterEnums::Statistic::Median" },
+      { itk::ImageToModelDataFilterEnums::Statistic::MajorityLabel,
+        "itk::ImageToModelDataFilterEnums::Statistic::MajorityLabel" },
+      { itk::ImageToModelDataFilterEnums::Statistic::Count, "itk::ImageToModelDataFilterEnums::Statistic::Count" },
+      { itk::ImageToModelDataFilterEnums::Statistic::PrincipalDirection,
+        "itk::ImageToModelDataFilterEnums::Statistic::PrincipalDirection" },
+      { itk::ImageToModelDataFilterEnums::Statistic::VertexLinear,
+        "itk::ImageToModelDataFilterEnums::Statistic::VertexLinear" },
+      { itk::ImageToModelDataFilterEnums::Statistic::VertexNearest,
+        "itk::ImageToModelDataFilterEnums::Statistic::VertexNearest" } });
 }
 
 TEST(SymmetricAffineICPRegistration, EnumerationsPrintTheirNames)

@@ -23,7 +23,7 @@
 #include "itkBiomechanicalModel.h"
 #include "itkBoundaryPointSearch.h"
 #include "itkDataObjectDecorator.h"
-#include "itkMeshToMeshFilter.h"
+#include "itkModelAndImageToModelFilter.h"
 #include "itkPointSetTransformEstimation.h"
 #include "itkProcessObject.h"
 
@@ -78,19 +78,18 @@ operator<<(std::ostream & out, const SymmetricAffineICPRegistrationEnums::Stage 
  * \ingroup DeformableBiomechanicalModels
  */
 template <typename TImage>
-class ITK_TEMPLATE_EXPORT SymmetricAffineICPRegistration
-  : public MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>
+class ITK_TEMPLATE_EXPORT SymmetricAffineICPRegistration : public ModelAndImageToModelFilter<TImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(SymmetricAffineICPRegistration);
 
   using Self = SymmetricAffineICPRegistration;
-  using Superclass = MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>;
+  using Superclass = ModelAndImageToModelFilter<TImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(SymmetricAffineICPRegistration, MeshToMeshFilter);
+  itkTypeMacro(SymmetricAffineICPRegistration, ModelAndImageToModelFilter);
 
   using ImageType = TImage;
   using ModelType = BiomechanicalModel;
@@ -102,12 +101,6 @@ public:
 
   using StageType = SymmetricAffineICPRegistrationEnums::Stage;
 
-  using Superclass::SetInput;
-  /** The input model; a plain itk::Mesh given through ProcessObject::SetInput is named in the error. */
-  const ModelType *
-  GetInput() const;
-  itkSetInputMacro(Image, ImageType);
-  itkGetInputMacro(Image, ImageType);
 
   /** Output 0 (GetOutput()) is the moved model; output 1 the transform found, model to image. */
   const DecoratedTransformType *
@@ -182,8 +175,6 @@ protected:
   using Superclass::MakeOutput;
   DataObject::Pointer
   MakeOutput(DataObjectPointerArraySizeType idx) override;
-  void
-  GenerateInputRequestedRegion() override;
   void
   GenerateData() override;
   void

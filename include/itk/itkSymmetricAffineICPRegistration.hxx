@@ -31,7 +31,6 @@ template <typename TImage>
 SymmetricAffineICPRegistration<TImage>::SymmetricAffineICPRegistration()
   : m_BoundarySearch(SearchType::New())
 {
-  this->AddRequiredInputName("Image");
   this->AddOptionalInputName("InitialTransform");
   this->SetNumberOfRequiredOutputs(2);
   this->SetNthOutput(1, this->MakeOutput(1));
@@ -51,13 +50,6 @@ SymmetricAffineICPRegistration<TImage>::MakeOutput(DataObjectPointerArraySizeTyp
     return decorated.GetPointer();
   }
   return Superclass::MakeOutput(idx);
-}
-
-template <typename TImage>
-auto
-SymmetricAffineICPRegistration<TImage>::GetInput() const -> const ModelType *
-{
-  return ModelType::FromInput(this->ProcessObject::GetInput(0), "registration's input model");
 }
 
 template <typename TImage>
@@ -82,17 +74,6 @@ SymmetricAffineICPRegistration<TImage>::SetBasePlane(const Point<double, 3> & po
   m_BasePlaneNormal = normal / norm;
   m_HasBasePlane = true;
   this->Modified();
-}
-
-template <typename TImage>
-void
-SymmetricAffineICPRegistration<TImage>::GenerateInputRequestedRegion()
-{
-  Superclass::GenerateInputRequestedRegion();
-  if (auto * image = const_cast<ImageType *>(this->GetImage()))
-  {
-    image->SetRequestedRegionToLargestPossibleRegion();
-  }
 }
 
 namespace SymmetricAffineICPRegistrationDetail

@@ -15,10 +15,10 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkImageToTetrahedronDataFilter_hxx
-#define itkImageToTetrahedronDataFilter_hxx
+#ifndef itkImageToModelDataFilter_hxx
+#define itkImageToModelDataFilter_hxx
 
-#include "itkImageToTetrahedronDataFilter.h"
+#include "itkImageToModelDataFilter.h"
 #include "itkModelImageOverlap.h"
 
 #include "itkDefaultConvertPixelTraits.h"
@@ -34,14 +34,11 @@
 namespace itk
 {
 template <typename TImage>
-ImageToTetrahedronDataFilter<TImage>::ImageToTetrahedronDataFilter()
-{
-  this->AddRequiredInputName("Image");
-}
+ImageToModelDataFilter<TImage>::ImageToModelDataFilter() = default;
 
 template <typename TImage>
 std::string
-ImageToTetrahedronDataFilter<TImage>::GetEffectiveOutputArrayName() const
+ImageToModelDataFilter<TImage>::GetEffectiveOutputArrayName() const
 {
   if (!m_OutputArrayName.empty())
   {
@@ -66,27 +63,16 @@ ImageToTetrahedronDataFilter<TImage>::GetEffectiveOutputArrayName() const
 
 template <typename TImage>
 unsigned int
-ImageToTetrahedronDataFilter<TImage>::NumberOfComponents() const
+ImageToModelDataFilter<TImage>::NumberOfComponents() const
 {
   return DefaultConvertPixelTraits<PixelType>::GetNumberOfComponents();
 }
 
 template <typename TImage>
-void
-ImageToTetrahedronDataFilter<TImage>::GenerateInputRequestedRegion()
-{
-  Superclass::GenerateInputRequestedRegion();
-  if (auto * image = const_cast<ImageType *>(this->GetImage()))
-  {
-    image->SetRequestedRegionToLargestPossibleRegion();
-  }
-}
-
-template <typename TImage>
 template <typename TVisitor>
 void
-ImageToTetrahedronDataFilter<TImage>::ForEachInterpolationSample(const ContinuousIndex<double, 3> & index, bool nearest,
-                                                                 TVisitor && visit) const
+ImageToModelDataFilter<TImage>::ForEachInterpolationSample(const ContinuousIndex<double, 3> & index, bool nearest,
+                                                           TVisitor && visit) const
 {
   // Clamped to the image, so that points outside take the nearest voxel on its border.
   const auto region = this->GetImage()->GetBufferedRegion();
@@ -132,7 +118,7 @@ ImageToTetrahedronDataFilter<TImage>::ForEachInterpolationSample(const Continuou
   }
 }
 
-namespace ImageToTetrahedronDataFilterDetail
+namespace ImageToModelDataFilterDetail
 {
 // Unit principal eigenvector of a symmetric 3x3 matrix, its largest component made positive.
 inline std::array<double, 3>
@@ -171,14 +157,14 @@ AsMatrix(const double * c, unsigned int n)
   }
   return m;
 }
-} // namespace ImageToTetrahedronDataFilterDetail
+} // namespace ImageToModelDataFilterDetail
 
 template <typename TImage>
 void
-ImageToTetrahedronDataFilter<TImage>::GenerateData()
+ImageToModelDataFilter<TImage>::GenerateData()
 {
-  using namespace ImageToTetrahedronDataFilterDetail;
-  const ModelType * input = ModelType::FromInput(this->ProcessObject::GetInput(0), "sampler's input model");
+  using namespace ImageToModelDataFilterDetail;
+  const ModelType * input = this->GetInput();
   const ImageType * image = this->GetImage();
   ModelType *       output = this->GetOutput();
   if (input == nullptr || image == nullptr)
@@ -388,7 +374,7 @@ ImageToTetrahedronDataFilter<TImage>::GenerateData()
 
 template <typename TImage>
 void
-ImageToTetrahedronDataFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
+ImageToModelDataFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "Statistic: " << m_Statistic << std::endl;

@@ -17,13 +17,14 @@
  *=========================================================================*/
 #include "dbmTestHelpers.h"
 #include "itkBoundaryPointSearch.h"
-#include "itkImageToTetrahedronDataFilter.h"
+#include "itkImageToModelDataFilter.h"
 #include "itkModelImageOverlap.h"
 #include "itkLeftVentricleModelSource.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
 
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkShiftScaleImageFilter.h"
 #include "itkSymmetricSecondRankTensor.h"
 
 #include <gtest/gtest.h>
@@ -73,11 +74,11 @@ Fill(double spacing, F && f)
 }
 
 template <typename TImage>
-typename itk::ImageToTetrahedronDataFilter<TImage>::Pointer
+typename itk::ImageToModelDataFilter<TImage>::Pointer
 Assign(const ModelType * model, const TImage * image,
-       typename itk::ImageToTetrahedronDataFilter<TImage>::StatisticType statistic)
+       typename itk::ImageToModelDataFilter<TImage>::StatisticType statistic)
 {
-  auto filter = itk::ImageToTetrahedronDataFilter<TImage>::New();
+  auto filter = itk::ImageToModelDataFilter<TImage>::New();
   filter->SetInput(model);
   filter->SetImage(image);
   filter->SetStatistic(statistic);
@@ -131,11 +132,11 @@ Corners(const ModelType * model, const ModelType::TetrahedronConnectivity & t)
 }
 } // namespace
 
-TEST(ImageToTetrahedronDataFilter, MeanCountAndFallbackAgainstBruteForce)
+TEST(ImageToModelDataFilter, MeanCountAndFallbackAgainstBruteForce)
 {
   auto model = GenericModel();
   using ImageType = itk::Image<float, 3>;
-  using FilterType = itk::ImageToTetrahedronDataFilter<ImageType>;
+  using FilterType = itk::ImageToModelDataFilter<ImageType>;
   // A smooth non-linear field, so the mean over a tetrahedron's centres is not its barycentre value.
   const auto f = [](const ImageType::PointType & p) {
     return static_cast<float>(std::sin(0.1 * p[0]) + 0.02 * p[1] * p[2]);
@@ -198,11 +199,11 @@ TEST(ImageToTetrahedronDataFilter, MeanCountAndFallbackAgainstBruteForce)
   EXPECT_GT(fallback, 10u);
 }
 
-TEST(ImageToTetrahedronDataFilter, MajorityAndMedianRecoverKnownLabels)
+TEST(ImageToModelDataFilter, MajorityAndMedianRecoverKnownLabels)
 {
   auto model = GenericModel();
   using LabelImageType = itk::Image<unsigned char, 3>;
-  using FilterType = itk::ImageToTetrahedronDataFilter<LabelImageType>;
+  using FilterType = itk::ImageToModelDataFilter<LabelImageType>;
   // Label slabs of 9 mm along z: a tetrahedron whose four vertices share a slab lies in it (slabs are convex).
   const auto label = [](const LabelImageType::PointType & p) {
     return static_cast<unsigned char>(1 + std::floor((p[2] + 70.0) / 9.0));
@@ -230,7 +231,7 @@ TEST(ImageToTetrahedronDataFilter, MajorityAndMedianRecoverKnownLabels)
   EXPECT_TRUE(majority->GetOutput()->HasCellArray("RegionLabel"));
 }
 
-TEST(ImageToTetrahedronDataFilter, SignInvariantFibreDirectionsFromVectorsAndTensors)
+TEST(ImageToModelDataFilter, SignInvariantFibreDirectionsFromVectorsAndTensors)
 {
   auto model = GenericModel();
   // Per 10 mm slab along x a known direction; voxel vectors flip sign at random (DTI directions are
@@ -263,9 +264,9 @@ TEST(ImageToTetrahedronDataFilter, SignInvariantFibreDirectionsFromVectorsAndTen
     return t;
   });
   auto fromVectors = Assign<VectorImageType>(
-    model, vectors, itk::ImageToTetrahedronDataFilter<VectorImageType>::StatisticType::PrincipalDirection);
+    model, vectors, itk::ImageToModelDataFilter<VectorImageType>::StatisticType::PrincipalDirection);
   auto fromTensors = Assign<TensorImageType>(
-    model, tensors, itk::ImageToTetrahedronDataFilter<TensorImageType>::StatisticType::PrincipalDirection);
+    model, tensors, itk::ImageToModelDataFilter<TensorImageType>::StatisticType::PrincipalDirection);
   const auto & fv = fromVectors->GetOutput()->GetCellArray("FibreDirection");
   const auto & ft = fromTensors->GetOutput()->GetCellArray("FibreDirection");
   const auto   tets = model->GetTetrahedra();
@@ -302,14 +303,14 @@ TEST(ImageToTetrahedronDataFilter, SignInvariantFibreDirectionsFromVectorsAndTen
   EXPECT_GT(checked, 2000u);
 }
 
-TEST(ImageToTetrahedronDataFilter, VolumeWeightedMeanOfAConstantFieldIsExact)
+TEST(ImageToModelDataFilter, VolumeWeightedMeanOfAConstantFieldIsExact)
 {
   // Volume-weighted statistics use every voxel a tetrahedron overlaps, weighted by the exact shared volume
   // (whose exactness the rasterizer tests check); a constant image must come back exactly, also for the
   // tetrahedra that contain no voxel centre.
   auto model = GenericModel();
   using ImageType = itk::Image<double, 3>;
-  using FilterType = itk::ImageToTetrahedronDataFilter<ImageType>;
+  using FilterType = itk::ImageToModelDataFilter<ImageType>;
   auto image = Fill<ImageType>(1.0, [](const ImageType::PointType &) { return 1.0; });
   auto filter = FilterType::New();
   filter->SetInput(model);
@@ -324,11 +325,11 @@ TEST(ImageToTetrahedronDataFilter, VolumeWeightedMeanOfAConstantFieldIsExact)
   }
 }
 
-TEST(ImageToTetrahedronDataFilter, VertexSamplingIsExactForLinearFields)
+TEST(ImageToModelDataFilter, VertexSamplingIsExactForLinearFields)
 {
   auto model = GenericModel();
   using ImageType = itk::Image<double, 3>;
-  using FilterType = itk::ImageToTetrahedronDataFilter<ImageType>;
+  using FilterType = itk::ImageToModelDataFilter<ImageType>;
   const auto   f = [](const ImageType::PointType & p) { return 3.0 + 0.5 * p[0] - 0.25 * p[1] + 0.125 * p[2]; };
   auto         image = Fill<ImageType>(1.3, f);
   auto         linear = Assign<ImageType>(model, image, FilterType::StatisticType::VertexLinear);
@@ -348,11 +349,11 @@ TEST(ImageToTetrahedronDataFilter, VertexSamplingIsExactForLinearFields)
   }
 }
 
-TEST(ImageToTetrahedronDataFilter, BadInputGivesClearErrors)
+TEST(ImageToModelDataFilter, BadInputGivesClearErrors)
 {
   auto model = GenericModel();
   using VectorImageType = itk::Image<itk::Vector<float, 2>, 3>;
-  using FilterType = itk::ImageToTetrahedronDataFilter<VectorImageType>;
+  using FilterType = itk::ImageToModelDataFilter<VectorImageType>;
   auto image =
     Fill<VectorImageType>(5.0, [](const VectorImageType::PointType &) { return itk::Vector<float, 2>(1.0f); });
   auto filter = FilterType::New();
@@ -369,6 +370,42 @@ TEST(ImageToTetrahedronDataFilter, BadInputGivesClearErrors)
   filter->SetImage(image);
   filter->SetInput(ModelType::New());
   EXPECT_NE(dbm_test::ExceptionText([&] { filter->Update(); }).find("no cells"), std::string::npos);
+}
+
+// The base of the model + image stages: however small a region of the image was requested before (by a
+// streamed consumer), the stage asks its upstream for the whole image, and reads the same values as from the
+// image itself; without an image, ITK's required-input error.
+TEST(ModelAndImageToModelFilter, RequestsTheWholeImageFromAStreamingUpstream)
+{
+  using ImageType = itk::Image<float, 3>;
+  using FilterType = itk::ImageToModelDataFilter<ImageType>;
+  auto model = GenericModel();
+  auto image = Fill<ImageType>(2.0, [](const ImageType::PointType & x) { return static_cast<float>(x[0] + 2 * x[2]); });
+  auto upstream = itk::ShiftScaleImageFilter<ImageType, ImageType>::New(); // streams: produces what is requested
+  upstream->SetInput(image);
+  upstream->SetShift(1.0);
+  auto       small = image->GetLargestPossibleRegion();
+  const auto largest = small;
+  small.SetSize(0, 3);
+  upstream->GetOutput()->SetRequestedRegion(small);
+  auto filter = FilterType::New();
+  filter->SetInput(model);
+  filter->SetImage(upstream->GetOutput());
+  filter->SetStatistic(FilterType::StatisticType::VertexLinear);
+  filter->Update();
+  EXPECT_EQ(upstream->GetOutput()->GetBufferedRegion(), largest);
+  EXPECT_EQ(image->GetBufferedRegion(), largest);
+  auto shifted =
+    Fill<ImageType>(2.0, [](const ImageType::PointType & x) { return static_cast<float>(x[0] + 2 * x[2] + 1); });
+  const auto   direct = Assign<ImageType>(model, shifted, FilterType::StatisticType::VertexLinear);
+  const auto & a = filter->GetOutput()->GetPointArray("ImageValue").Values;
+  const auto & b = direct->GetOutput()->GetPointArray("ImageValue").Values;
+  ASSERT_EQ(a.size(), model->GetNumberOfPoints());
+  EXPECT_EQ(a, b);
+  auto noImage = FilterType::New();
+  noImage->SetInput(model);
+  const auto text = dbm_test::ExceptionText([&] { noImage->Update(); });
+  EXPECT_NE(text.find("Input Image is required but not set"), std::string::npos) << text;
 }
 
 // The overlap bound is exact: a voxel counts from its centre minus half a spacing, so an image whose first
@@ -396,7 +433,7 @@ TEST(ModelImageOverlap, AModelOutsideTheImageOrAnAllNaNImageIsAnError)
   EXPECT_NE(text.find("lies entirely outside the image"), std::string::npos) << text;
 
   // The stages that read the image at the model refuse it: the sampler and the boundary search.
-  using FilterType = itk::ImageToTetrahedronDataFilter<ImageType>;
+  using FilterType = itk::ImageToModelDataFilter<ImageType>;
   auto filter = FilterType::New();
   filter->SetInput(model);
   filter->SetImage(image);

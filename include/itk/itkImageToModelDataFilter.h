@@ -15,23 +15,23 @@
  *  limitations under the License.
  *
  *=========================================================================*/
-#ifndef itkImageToTetrahedronDataFilter_h
-#define itkImageToTetrahedronDataFilter_h
+#ifndef itkImageToModelDataFilter_h
+#define itkImageToModelDataFilter_h
 
 #include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkContinuousIndex.h"
-#include "itkMeshToMeshFilter.h"
+#include "itkModelAndImageToModelFilter.h"
 
 #include <ostream>
 
 namespace itk
 {
-/** \class ImageToTetrahedronDataFilterEnums
- * \brief The enumerations of ImageToTetrahedronDataFilter, outside the class template so that they print by name.
+/** \class ImageToModelDataFilterEnums
+ * \brief The enumerations of ImageToModelDataFilter, outside the class template so that they print by name.
  * \ingroup DeformableBiomechanicalModels
  */
-class ImageToTetrahedronDataFilterEnums
+class ImageToModelDataFilterEnums
 {
 public:
   enum class Statistic
@@ -45,12 +45,12 @@ public:
     VertexNearest
   };
 };
-/** Prints the enumerator as itk::ImageToTetrahedronDataFilterEnums::Statistic::Name (as ITK prints its enumerations).
+/** Prints the enumerator as itk::ImageToModelDataFilterEnums::Statistic::Name (as ITK prints its enumerations).
  */
 extern DeformableBiomechanicalModels_EXPORT std::ostream &
-operator<<(std::ostream & out, const ImageToTetrahedronDataFilterEnums::Statistic value);
+operator<<(std::ostream & out, const ImageToModelDataFilterEnums::Statistic value);
 
-/** \class ImageToTetrahedronDataFilter
+/** \class ImageToModelDataFilter
  * \brief Image-to-mesh information assignment (Sermesant et al. 2003, section 4 and 4.1.2-4.1.3): reads an
  * image into a new per-tetrahedron or per-vertex array of the model.
  *
@@ -82,28 +82,25 @@ operator<<(std::ostream & out, const ImageToTetrahedronDataFilterEnums::Statisti
  * \ingroup DeformableBiomechanicalModels
  */
 template <typename TImage>
-class ITK_TEMPLATE_EXPORT ImageToTetrahedronDataFilter : public MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>
+class ITK_TEMPLATE_EXPORT ImageToModelDataFilter : public ModelAndImageToModelFilter<TImage>
 {
 public:
-  ITK_DISALLOW_COPY_AND_MOVE(ImageToTetrahedronDataFilter);
+  ITK_DISALLOW_COPY_AND_MOVE(ImageToModelDataFilter);
 
-  using Self = ImageToTetrahedronDataFilter;
-  using Superclass = MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>;
+  using Self = ImageToModelDataFilter;
+  using Superclass = ModelAndImageToModelFilter<TImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(ImageToTetrahedronDataFilter, MeshToMeshFilter);
+  itkTypeMacro(ImageToModelDataFilter, ModelAndImageToModelFilter);
 
-  static_assert(TImage::ImageDimension == 3, "3D images");
   using ImageType = TImage;
   using PixelType = typename TImage::PixelType;
   using ModelType = BiomechanicalModel;
 
-  using StatisticType = ImageToTetrahedronDataFilterEnums::Statistic;
+  using StatisticType = ImageToModelDataFilterEnums::Statistic;
 
-  itkSetInputMacro(Image, ImageType);
-  itkGetInputMacro(Image, ImageType);
   itkSetEnumMacro(Statistic, StatisticType);
   itkGetEnumMacro(Statistic, StatisticType);
   itkSetMacro(VolumeWeighted, bool);
@@ -118,10 +115,8 @@ public:
   GetEffectiveOutputArrayName() const;
 
 protected:
-  ImageToTetrahedronDataFilter();
-  ~ImageToTetrahedronDataFilter() override = default;
-  void
-  GenerateInputRequestedRegion() override;
+  ImageToModelDataFilter();
+  ~ImageToModelDataFilter() override = default;
   void
   GenerateData() override;
   void
@@ -143,7 +138,7 @@ private:
 } // namespace itk
 
 #ifndef ITK_MANUAL_INSTANTIATION
-#  include "itkImageToTetrahedronDataFilter.hxx"
+#  include "itkImageToModelDataFilter.hxx"
 #endif
 
 #endif
