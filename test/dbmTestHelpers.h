@@ -173,24 +173,32 @@ private:
   itk::CStyleCommand::Pointer m_Command;
 };
 
-/** Description of the ProcessAborted that f throws, or "" when f completes (any other exception propagates). */
-template <typename F>
-std::string
-AbortDescription(F && f)
+/** A stage that takes any data object as input 0, as a wrapped or derived caller can (to test that a plain
+ * itk::Mesh where a model belongs is named in the error). */
+template <typename TFilter>
+class AnyInput : public TFilter
 {
-  try
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(AnyInput);
+  using Self = AnyInput;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(AnyInput, TFilter);
+  void
+  SetAnyInput(itk::DataObject * input)
   {
-    f();
+    this->SetNthInput(0, input);
   }
-  catch (const itk::ProcessAborted & e)
-  {
-    return e.GetDescription();
-  }
-  return "";
-}
 
-/** Text of an exception thrown by f, or "" when none is thrown. */
-template <typename F>
+protected:
+  AnyInput() = default;
+  ~AnyInput() override = default;
+};
+
+/** Description of the exception of type E (by default any itk::ExceptionObject) that f throws, or "" when f
+ * completes; an exception of another type propagates (so ExceptionText<itk::ProcessAborted> fails a test whose
+ * run stopped for another reason). */
+template <typename E = itk::ExceptionObject, typename F>
 std::string
 ExceptionText(F && f)
 {
@@ -198,7 +206,7 @@ ExceptionText(F && f)
   {
     f();
   }
-  catch (const itk::ExceptionObject & e)
+  catch (const E & e)
   {
     return e.GetDescription();
   }

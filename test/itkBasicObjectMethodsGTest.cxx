@@ -186,7 +186,7 @@ TEST(TensorMassDeformableMeshFilter, BasicObjectMethods)
   auto object = itk::TensorMassDeformableMeshFilter<ImageType>::New();
   DBM_EXERCISE(object,
                TensorMassDeformableMeshFilter,
-               MeshToMeshFilter,
+               ModelAndImageToModelFilter,
                "SolverMode",
                "Preconditioning",
                "ExternalWeight",

@@ -483,32 +483,10 @@ TEST(MeshToImageRasterizer, MeshOutsideTheGridAndBadInput)
   EXPECT_NE(text.find("spacing along axis 2 is 0"), std::string::npos) << text;
 }
 
-namespace
-{
-// Sets any data object as input 0, as a wrapped or derived caller can.
-class AnyInputRasterizer : public RasterizerType
-{
-public:
-  ITK_DISALLOW_COPY_AND_MOVE(AnyInputRasterizer);
-  using Self = AnyInputRasterizer;
-  using Pointer = itk::SmartPointer<Self>;
-  itkNewMacro(Self);
-  itkTypeMacro(AnyInputRasterizer, MeshToImageRasterizer);
-  void
-  SetAnyInput(itk::DataObject * input)
-  {
-    this->SetNthInput(0, input);
-  }
-
-protected:
-  AnyInputRasterizer() = default;
-  ~AnyInputRasterizer() override = default;
-};
-} // namespace
 
 TEST(MeshToImageRasterizer, APlainMeshAsInputIsNamed)
 {
-  auto rasterizer = AnyInputRasterizer::New();
+  auto rasterizer = dbm_test::AnyInput<RasterizerType>::New();
   auto mesh = itk::Mesh<double, 3>::New();
   rasterizer->SetAnyInput(mesh);
   auto grid = IdImageType::New();

@@ -407,7 +407,7 @@ TEST(SymmetricAffineICPRegistration, ReportsProgressAndAborts)
   });
   registration->AddObserver(itk::IterationEvent(), abortAt);
   registration->SetMaximumIterationsPerStage(5);
-  const std::string where = dbm_test::AbortDescription([&] { registration->Update(); });
+  const std::string where = dbm_test::ExceptionText<itk::ProcessAborted>([&] { registration->Update(); });
   EXPECT_NE(where.find("aborted at stage 1, iteration 2"), std::string::npos) << where;
   EXPECT_EQ(registration->GetTotalIterations(), 7u); // 5 rigid, 2 similarity
   // The next update starts afresh and completes.

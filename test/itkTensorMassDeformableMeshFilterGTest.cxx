@@ -29,18 +29,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace
 {
 using namespace dbm_registration;
 using FilterType = itk::TensorMassDeformableMeshFilter<ImageType>;
-using Vector3 = FilterType::Vector3;
+using Vector3 = Eigen::Vector3d;
+using Forces = FilterType::ForceContainerType;
+const FilterType::ForceType NoForce(0.0);
 
 struct Loaded
 {
   itk::LeftVentricleModelSource::Pointer source;
   std::vector<itk::IdentifierType>       base;
-  std::vector<Vector3>                   pressure;
+  Forces                                 pressure;
 };
 
 // The generic model with its base fixed and a pressure p on the endocardium (consistent nodal loads).
@@ -56,7 +59,7 @@ Load(double p)
   const ModelType *                  model = l.source->GetOutput();
   const itk::TetrahedralMeshTopology topology(model);
   const auto                         x = itk::TetrahedralMeshTopology::GetPositions(model);
-  l.pressure.assign(x.size(), Vector3::Zero());
+  l.pressure.assign(x.size(), NoForce);
   const int endo = static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV);
   for (const auto & tri : topology.GetBoundaryTriangles())
   {
@@ -68,7 +71,8 @@ Load(double p)
         q[k] = Vector3(x[tri[k]][0], x[tri[k]][1], x[tri[k]][2]);
       const Vector3 n2 = (q[1] - q[0]).cross(q[2] - q[0]);
       for (unsigned int k = 0; k < 3; ++k)
-        l.pressure[tri[k]] -= p * n2 / 6.0;
+        for (unsigned int d = 0; d < 3; ++d)
+          l.pressure[tri[k]][d] -= p * n2[d] / 6.0;
     }
   }
   for (itk::IdentifierType v = 0; v < x.size(); ++v)
@@ -83,7 +87,7 @@ Deform(const Loaded & l, FilterType::SolverModeType mode, bool preconditioning, 
   auto filter = FilterType::New();
   filter->SetInput(l.source->GetOutput());
   filter->SetFixedVertices(l.base);
-  std::vector<Vector3> forces = l.pressure;
+  Forces forces = l.pressure;
   for (auto & f : forces)
     f *= forceScale;
   filter->SetExternalForces(forces);
@@ -193,7 +197,7 @@ TEST(TensorMassDeformableMeshFilter, StaticSolutionEqualsAnIndependentFiniteElem
   for (itk::IdentifierType v = 0; v < x.size(); ++v)
     for (int d = 0; d < 3; ++d)
       if (freeIndex[3 * v + d] >= 0)
-        f(freeIndex[3 * v + d]) = l.pressure[v](d);
+        f(freeIndex[3 * v + d]) = l.pressure[v][d];
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> cholesky(K);
   ASSERT_EQ(cholesky.info(), Eigen::Success);
   const Eigen::VectorXd u = cholesky.solve(f);
@@ -229,7 +233,7 @@ TEST(TensorMassDeformableMeshFilter, AbortStopsTheIterationsAndProgressRises)
       f->AbortGenerateDataOn();
   });
   const unsigned long abortTag = filter->AddObserver(itk::IterationEvent(), abortAt);
-  const std::string   where = dbm_test::AbortDescription([&] { filter->Update(); });
+  const std::string   where = dbm_test::ExceptionText<itk::ProcessAborted>([&] { filter->Update(); });
   EXPECT_NE(where.find("aborted at step 10"), std::string::npos) << where;
   EXPECT_EQ(filter->GetNumberOfIterations(), 10u);
   ASSERT_FALSE(progress.empty());
@@ -333,10 +337,10 @@ TEST(TensorMassDeformableMeshFilter, RegionsThatDoNotSeeTheImageGetNoForce)
   {
     if (regions[s] == 17)
     {
-      EXPECT_EQ(forces[surface[s]].norm(), 0.0);
+      EXPECT_EQ(forces[surface[s]].GetNorm(), 0.0);
       ++apex;
     }
-    pushed += forces[surface[s]].norm() > 0.0;
+    pushed += forces[surface[s]].GetNorm() > 0.0;
   }
   EXPECT_GT(apex, 0u);
   EXPECT_GT(pushed, 100u);
@@ -347,6 +351,7 @@ TEST(TensorMassDeformableMeshFilter, RegionsThatDoNotSeeTheImageGetNoForce)
   filter->Update();
   EXPECT_EQ(MaxDifference(filter->GetOutput(), model), 0.0);
 }
+
 
 TEST(TensorMassDeformableMeshFilter, BadInputAndDivergenceGiveClearErrors)
 {
@@ -363,7 +368,7 @@ TEST(TensorMassDeformableMeshFilter, BadInputAndDivergenceGiveClearErrors)
   EXPECT_NE(text.find("needs fixed vertices"), std::string::npos) << text;
   // Forces far beyond what the material can take: a tetrahedron inverts, which is reported, not returned.
   filter->SetSolverMode(FilterType::SolverModeType::Explicit);
-  std::vector<Vector3> huge = l.pressure;
+  Forces huge = l.pressure;
   for (auto & f : huge)
     f *= 1e5;
   filter->SetExternalForces(huge);
@@ -371,6 +376,18 @@ TEST(TensorMassDeformableMeshFilter, BadInputAndDivergenceGiveClearErrors)
   text = dbm_test::ExceptionText([&] { filter->Update(); });
   EXPECT_NE(text.find("diverged at step"), std::string::npos) << text;
   EXPECT_NE(text.find("inverted"), std::string::npos) << text;
+  Forces notFinite = l.pressure;
+  notFinite[7][1] = std::numeric_limits<double>::quiet_NaN();
+  filter->SetExternalForces(notFinite);
+  text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("external force on vertex 7 is not finite"), std::string::npos) << text;
+  // A plain itk::Mesh where the model belongs is named with the class that got it.
+  auto anyInput = dbm_test::AnyInput<FilterType>::New();
+  anyInput->SetExternalForces(l.pressure);
+  anyInput->SetAnyInput(itk::Mesh<double, 3>::New());
+  text = dbm_test::ExceptionText([&] { anyInput->Update(); });
+  EXPECT_NE(text.find("AnyInput's input model is an itk::Mesh, not an itk::BiomechanicalModel"), std::string::npos)
+    << text;
   auto noImage = FilterType::New();
   noImage->SetInput(l.source->GetOutput());
   text = dbm_test::ExceptionText([&] { noImage->Update(); });
@@ -522,7 +539,7 @@ TEST(TensorMassDeformableMeshFilter, BasePlaneHoldsTheBase)
   const ModelType * model = source->GetOutput();
   auto              filter = FilterType::New();
   filter->SetInput(model);
-  filter->SetExternalForces(std::vector<Vector3>(model->GetNumberOfPoints(), Vector3::Zero()));
+  filter->SetExternalForces(Forces(model->GetNumberOfPoints(), NoForce));
   ModelType::PointType   point;
   itk::Vector<double, 3> normal;
   point.Fill(0.0);
@@ -567,7 +584,7 @@ TEST(TensorMassDeformableMeshFilter, RunsExactlyWhenItsInputOrItsSearchChanged)
   strain->SetReference(filter->GetOutput());
   dbm_test::RunCounter sourceRuns(source), fitRuns(filter);
   source->Update();
-  filter->SetExternalForces(std::vector<Vector3>(source->GetOutput()->GetNumberOfPoints(), Vector3::Zero()));
+  filter->SetExternalForces(Forces(source->GetOutput()->GetNumberOfPoints(), NoForce));
   strain->Update();
   EXPECT_EQ(sourceRuns.Runs(), 1u);
   EXPECT_EQ(fitRuns.Runs(), 1u);
@@ -626,7 +643,7 @@ TEST(TensorMassDeformableMeshFilter, BacktrackingKeepsEveryTetrahedronPositive)
   filter->SetInput(start);
   filter->SetRestPositions(rest);
   filter->SetFixedVertices(boundary);
-  filter->SetExternalForces(std::vector<Vector3>(model->GetNumberOfPoints(), Vector3::Zero()));
+  filter->SetExternalForces(Forces(model->GetNumberOfPoints(), NoForce));
   filter->SetMaximumNumberOfIterations(1);
   filter->Update();
   filter->SetTimeStep(0.95 * filter->GetStableTimeStep());
@@ -676,7 +693,7 @@ TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
     array.Values.resize(array.Values.size() + array.NumberOfComponents, 0.0);
   }
   auto forces = l.pressure;
-  forces.push_back(Vector3::Zero());
+  forces.push_back(NoForce);
   filter->SetInput(model);
   filter->SetExternalForces(forces);
   text = dbm_test::ExceptionText([&] { filter->Update(); });

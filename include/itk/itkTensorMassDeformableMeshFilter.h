@@ -21,7 +21,7 @@
 #include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
 #include "itkBoundaryPointSearch.h"
-#include "itkMeshToMeshFilter.h"
+#include "itkModelAndImageToModelFilter.h"
 #include "itkTensorMassStiffness.h"
 
 #include <map>
@@ -95,25 +95,27 @@ operator<<(std::ostream & out, const TensorMassDeformableMeshFilterEnums::Solver
  * \ingroup DeformableBiomechanicalModels
  */
 template <typename TImage>
-class ITK_TEMPLATE_EXPORT TensorMassDeformableMeshFilter
-  : public MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>
+class ITK_TEMPLATE_EXPORT TensorMassDeformableMeshFilter : public ModelAndImageToModelFilter<TImage>
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(TensorMassDeformableMeshFilter);
 
   using Self = TensorMassDeformableMeshFilter;
-  using Superclass = MeshToMeshFilter<BiomechanicalModel, BiomechanicalModel>;
+  using Superclass = ModelAndImageToModelFilter<TImage>;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
 
   itkNewMacro(Self);
-  itkTypeMacro(TensorMassDeformableMeshFilter, MeshToMeshFilter);
+  itkTypeMacro(TensorMassDeformableMeshFilter, ModelAndImageToModelFilter);
 
   using ImageType = TImage;
   using ModelType = BiomechanicalModel;
   using SearchType = BoundaryPointSearch<TImage>;
   using Material = TensorMassStiffness::Material;
-  using Vector3 = TensorMassStiffness::Vector3;
+  using VectorType = Vector<double, 3>;
+  /** A force on one vertex (model units: the stiffness's units times mm). */
+  using ForceType = VectorType;
+  using ForceContainerType = std::vector<ForceType>;
 
   using SolverModeType = TensorMassDeformableMeshFilterEnums::SolverMode;
   struct RegionScale
@@ -122,8 +124,6 @@ public:
     double External{ 1.0 };
   };
 
-  itkSetInputMacro(Image, ImageType);
-  itkGetInputMacro(Image, ImageType);
   itkGetModifiableObjectMacro(BoundarySearch, SearchType);
 
   /** The filter's own time and that of the objects it owns or was given (the boundary search), so that changing one of
@@ -175,13 +175,13 @@ public:
   }
   itkGetConstMacro(HasBasePlane, bool);
   itkGetConstReferenceMacro(BasePlanePoint, ModelType::PointType);
-  itkGetConstReferenceMacro(BasePlaneNormal, Vector3);
+  itkGetConstReferenceMacro(BasePlaneNormal, VectorType);
   itkSetMacro(BasePlaneWeight, double);
   itkGetConstMacro(BasePlaneWeight, double);
 
-  /** Fixed external forces (one per vertex) instead of the image forces; empty to use the image. */
+  /** Fixed external forces (one per vertex, finite) instead of the image forces; empty to use the image. */
   void
-  SetExternalForces(const std::vector<Vector3> & forces)
+  SetExternalForces(const ForceContainerType & forces)
   {
     m_FixedForces = forces;
     this->Modified();
@@ -240,7 +240,7 @@ public:
   itkGetConstMacro(NumberOfMatches, SizeValueType);
   itkGetConstMacro(MeanMatchDistance, double);
   /** External forces applied at the last step (per vertex). */
-  const std::vector<Vector3> &
+  const ForceContainerType &
   GetLastExternalForces() const
   {
     return m_LastForces;
@@ -250,13 +250,13 @@ protected:
   TensorMassDeformableMeshFilter();
   ~TensorMassDeformableMeshFilter() override = default;
   void
-  GenerateInputRequestedRegion() override;
-  void
   GenerateData() override;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  // The solver's state is Eigen's (the stiffness blocks are 3x3 matrices); the public types are ITK's.
+  using Vector3 = TensorMassStiffness::Vector3;
   using Matrix3 = TensorMassStiffness::Matrix3;
   /** What one run works on, built by Prepare and shared by the named steps below. */
   struct Problem
@@ -273,7 +273,8 @@ private:
     std::vector<char>                               Base;            // vertices tagged Base
     std::vector<Matrix3>                            InverseDiagonal; // K_vv^-1
     bool                                            ImageForces{ false };
-    typename SearchType::Target                     Search; // bound when ImageForces
+    std::vector<Vector3>                            FixedForces; // the fixed external forces, if given
+    typename SearchType::Target                     Search;      // bound when ImageForces
   };
   /** Checks the inputs, assembles the stiffness at the rest shape, and sets the start positions. */
   void
@@ -297,8 +298,10 @@ private:
   static double
   TetrahedronVolume(const ModelType::TetrahedronConnectivity & t, const std::vector<Vector3> & x)
   {
-    return (x[t[1]] - x[t[0]]).dot((x[t[2]] - x[t[0]]).cross(x[t[3]] - x[t[0]])) / 6.0;
+    return TetrahedronGeometry::SignedVolume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]);
   }
+  void
+  StoreLastForces(const std::vector<Vector3> & forces);
   void
   WriteOutput(const ModelType * input, const Problem & problem);
 
@@ -307,7 +310,7 @@ private:
   std::map<int, RegionScale>        m_RegionScales;
   std::vector<ModelType::PointType> m_RestPositions;
   std::vector<IdentifierType>       m_FixedVertices;
-  std::vector<Vector3>              m_FixedForces;
+  ForceContainerType                m_FixedForces;
   SolverModeType                    m_SolverMode{ SolverModeType::Explicit };
   bool                              m_Preconditioning{ true };
   double                            m_Density{ 1.0 };
@@ -321,7 +324,7 @@ private:
   unsigned int                      m_SearchInterval{ 1 };
   bool                              m_HasBasePlane{ false };
   ModelType::PointType              m_BasePlanePoint;
-  Vector3                           m_BasePlaneNormal{ Vector3::UnitZ() };
+  VectorType                        m_BasePlaneNormal;
   double                            m_BasePlaneWeight{ 1.0 };
   unsigned int                      m_NumberOfRestShapeUpdates{ 0 };
   unsigned int                      m_RestShapeUpdatesDone{ 0 };
@@ -334,7 +337,7 @@ private:
   double                            m_LastMeanMotion{ 0.0 };
   SizeValueType                     m_NumberOfMatches{ 0 };
   double                            m_MeanMatchDistance{ 0.0 };
-  std::vector<Vector3>              m_LastForces;
+  ForceContainerType                m_LastForces;
 };
 } // namespace itk
 

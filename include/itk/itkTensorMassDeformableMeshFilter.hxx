@@ -32,8 +32,10 @@ template <typename TImage>
 TensorMassDeformableMeshFilter<TImage>::TensorMassDeformableMeshFilter()
   : m_BoundarySearch(SearchType::New())
 {
-  this->AddOptionalInputName("Image");
+  this->SetImageRequired(false); // fixed external forces need no image
   m_BasePlanePoint.Fill(0.0);
+  m_BasePlaneNormal.Fill(0.0);
+  m_BasePlaneNormal[2] = 1.0;
 }
 
 template <typename TImage>
@@ -49,20 +51,9 @@ TensorMassDeformableMeshFilter<TImage>::SetBasePlane(const ModelType::PointType 
                                            << " must be finite, the normal non-zero");
   }
   m_BasePlanePoint = point;
-  m_BasePlaneNormal = Vector3(normal[0], normal[1], normal[2]) / norm;
+  m_BasePlaneNormal = normal / norm;
   m_HasBasePlane = true;
   this->Modified();
-}
-
-template <typename TImage>
-void
-TensorMassDeformableMeshFilter<TImage>::GenerateInputRequestedRegion()
-{
-  Superclass::GenerateInputRequestedRegion();
-  if (auto * image = const_cast<ImageType *>(this->GetImage()))
-  {
-    image->SetRequestedRegionToLargestPossibleRegion();
-  }
 }
 
 template <typename TImage>
@@ -95,6 +86,16 @@ TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem
     itkExceptionMacro("external forces: " << m_FixedForces.size() << " given for a model of " << n << " vertices");
   }
   problem.ImageForces = m_FixedForces.empty();
+  problem.FixedForces.resize(m_FixedForces.size());
+  for (SizeValueType v = 0; v < m_FixedForces.size(); ++v)
+  {
+    const ForceType & f = m_FixedForces[v];
+    if (!std::isfinite(f[0]) || !std::isfinite(f[1]) || !std::isfinite(f[2]))
+    {
+      itkExceptionMacro("external force on vertex " << v << " is not finite: " << f);
+    }
+    problem.FixedForces[v] = Vector3(f[0], f[1], f[2]);
+  }
   if (problem.ImageForces && this->GetImage() == nullptr)
   {
     itkExceptionMacro("an image (or fixed external forces) is needed");
@@ -193,11 +194,11 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(const Problem & pr
                                                               std::vector<Vector3> & forces)
 {
   const SizeValueType n = problem.X.size();
-  forces = problem.ImageForces ? std::vector<Vector3>(n, Vector3::Zero()) : m_FixedForces;
+  forces = problem.ImageForces ? std::vector<Vector3>(n, Vector3::Zero()) : problem.FixedForces;
   if (m_HasBasePlane)
   {
-    const Vector3   origin(m_BasePlanePoint[0], m_BasePlanePoint[1], m_BasePlanePoint[2]);
-    const Vector3 & normal = m_BasePlaneNormal;
+    const Vector3 origin(m_BasePlanePoint[0], m_BasePlanePoint[1], m_BasePlanePoint[2]);
+    const Vector3 normal(m_BasePlaneNormal[0], m_BasePlaneNormal[1], m_BasePlaneNormal[2]);
     for (SizeValueType v = 0; v < n; ++v)
     {
       if (problem.Base[v])
@@ -262,8 +263,7 @@ TensorMassDeformableMeshFilter<TImage>::ComputeInverseMass(const Problem & probl
   std::vector<Matrix3> inverseMass(n, Matrix3::Zero());
   for (const auto & t : problem.Tetrahedra)
   {
-    const Vector3 & p0 = problem.Rest[t[0]];
-    const double volume = (problem.Rest[t[1]] - p0).dot((problem.Rest[t[2]] - p0).cross(problem.Rest[t[3]] - p0)) / 6.0;
+    const double volume = TetrahedronVolume(t, problem.Rest);
     for (const auto v : t)
     {
       mass[v] += 0.25 * m_Density * volume;
@@ -346,7 +346,7 @@ TensorMassDeformableMeshFilter<TImage>::SolveStatic(Problem & problem)
   const SizeValueType  n = problem.X.size();
   std::vector<Vector3> forces;
   this->ComputeExternalForces(problem, 0, forces);
-  m_LastForces = forces;
+  this->StoreLastForces(forces);
   std::vector<Vector3> u(n, Vector3::Zero());
   std::vector<char>    fixedDofs(3 * n, 0);
   for (SizeValueType v = 0; v < n; ++v)
@@ -509,7 +509,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       total += delta;
     }
     problem.X.swap(trial);
-    m_LastForces = forces;
+    this->StoreLastForces(forces);
     ++m_NumberOfIterations;
     m_LastMaximumMotion = motion;
     m_LastMeanMotion = total / n;
@@ -537,6 +537,20 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
 
 template <typename TImage>
 void
+TensorMassDeformableMeshFilter<TImage>::StoreLastForces(const std::vector<Vector3> & forces)
+{
+  m_LastForces.resize(forces.size());
+  for (SizeValueType v = 0; v < forces.size(); ++v)
+  {
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      m_LastForces[v][d] = forces[v][d];
+    }
+  }
+}
+
+template <typename TImage>
+void
 TensorMassDeformableMeshFilter<TImage>::WriteOutput(const ModelType * input, const Problem & problem)
 {
   ModelType * output = this->GetOutput();
@@ -557,7 +571,7 @@ template <typename TImage>
 void
 TensorMassDeformableMeshFilter<TImage>::GenerateData()
 {
-  const ModelType * input = ModelType::FromInput(this->ProcessObject::GetInput(0), "deformable filter's input model");
+  const ModelType * input = this->GetInput();
   if (input == nullptr)
   {
     itkExceptionMacro("no input model");
@@ -610,7 +624,7 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << ", SearchInterval: " << m_SearchInterval << ", NumberOfRestShapeUpdates: " << m_NumberOfRestShapeUpdates
      << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
-     << m_BasePlaneNormal.transpose() << ", weight " << m_BasePlaneWeight << ")" << std::endl;
+     << m_BasePlaneNormal << ", weight " << m_BasePlaneWeight << ")" << std::endl;
   os << indent << "Materials: " << m_Materials.size() << ", region scales: " << m_RegionScales.size()
      << ", fixed vertices: " << m_FixedVertices.size() << ", rest positions: " << m_RestPositions.size()
      << ", fixed forces: " << m_FixedForces.size() << std::endl;

@@ -48,10 +48,18 @@ public:
    * (a regular tetrahedron has 6V/L^3 = 1/sqrt(2)). */
   static constexpr double DegenerateRelativeVolume = 1e-10;
 
+  /** Signed volume, (p1-p0) . ((p2-p0) x (p3-p0)) / 6. Any corner type with operator[] (itk::Point, the
+   * solvers' Eigen vectors), so that every stage uses this one formula whatever its state is kept in. */
+  template <typename TCorner>
   static double
-  SignedVolume(const PointType & p0, const PointType & p1, const PointType & p2, const PointType & p3)
+  SignedVolume(const TCorner & p0, const TCorner & p1, const TCorner & p2, const TCorner & p3)
   {
-    return Determinant(p1 - p0, p2 - p0, p3 - p0) / 6.0;
+    const double a[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
+    const double b[3] = { p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2] };
+    const double c[3] = { p3[0] - p0[0], p3[1] - p0[1], p3[2] - p0[2] };
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+            a[2] * (b[0] * c[1] - b[1] * c[0])) /
+           6.0;
   }
 
   static double

@@ -128,7 +128,7 @@ void
 Equilibrium(benchmark::State & state, FilterType::SolverModeType mode)
 {
   const Problem                    p = Sized(1);
-  std::vector<K::Vector3>          forces(p.rest.size(), K::Vector3::Zero());
+  FilterType::ForceContainerType   forces(p.rest.size(), FilterType::ForceType(0.0));
   std::vector<itk::IdentifierType> base;
   const int                        endo = static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV);
   for (const auto & tri : p.topology.GetBoundaryTriangles())
@@ -139,8 +139,10 @@ Equilibrium(benchmark::State & state, FilterType::SolverModeType mode)
       K::Vector3 q[3];
       for (unsigned int k = 0; k < 3; ++k)
         q[k] = K::Vector3(p.rest[tri[k]][0], p.rest[tri[k]][1], p.rest[tri[k]][2]);
+      const K::Vector3 n2 = (q[1] - q[0]).cross(q[2] - q[0]);
       for (unsigned int k = 0; k < 3; ++k)
-        forces[tri[k]] -= 0.002 * (q[1] - q[0]).cross(q[2] - q[0]) / 6.0;
+        for (unsigned int d = 0; d < 3; ++d)
+          forces[tri[k]][d] -= 0.002 * n2[d] / 6.0;
     }
   }
   for (itk::IdentifierType v = 0; v < p.rest.size(); ++v)
