@@ -50,6 +50,13 @@ MyocardialStrainFilter::SetDirection(const VectorType & direction)
 }
 
 void
+MyocardialStrainFilter::GenerateOutputInformation()
+{
+  ModelType::FromInput(this->ProcessObject::GetInput(0), "strain filter's deformed model");
+  Superclass::GenerateOutputInformation();
+}
+
+void
 MyocardialStrainFilter::GenerateData()
 {
   using Matrix3 = TensorMassStiffness::Matrix3;

@@ -351,8 +351,15 @@ TEST(MyocardialStrainFilter, HomogeneousDeformationIsExactInEveryTetrahedron)
   EXPECT_NEAR(filter->GetGlobalMeans().Volume, VF::MyocardiumVolume(model), 1e-6);
   // Other meshes are errors.
   filter->SetReference(GenericModel(12, 12));
-  const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
   EXPECT_NE(text.find("is not the reference mesh"), std::string::npos) << text;
+  auto plain = dbm_test::AnyInput<itk::MyocardialStrainFilter>::New();
+  plain->SetAnyInput(itk::Mesh<double, 3>::New());
+  plain->SetReference(model);
+  text = dbm_test::ExceptionText([&] { plain->Update(); });
+  EXPECT_NE(text.find("strain filter's deformed model is an itk::Mesh, not an itk::BiomechanicalModel"),
+            std::string::npos)
+    << text;
 }
 
 TEST(MyocardialStrainFilter, ExactPhantomMotionGivesTheExactStrainToTheDiscretisationError)

@@ -133,6 +133,10 @@ public:
 protected:
   MyocardialStrainFilter();
   ~MyocardialStrainFilter() override = default;
+  /** Checks the deformed model's class before MeshSource copies its information (which fails on a plain
+   * itk::Mesh with a message that names neither the filter nor the class expected). */
+  void
+  GenerateOutputInformation() override;
   void
   GenerateData() override;
   void
