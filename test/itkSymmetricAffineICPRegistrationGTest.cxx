@@ -373,6 +373,18 @@ TEST(SymmetricAffineICPRegistration, BadInputGivesClearErrors)
   none->SetInput(source->GetOutput());
   text = dbm_test::ExceptionText([&] { none->Update(); });
   EXPECT_NE(text.find("Input Image is required but not set"), std::string::npos) << text;
+  // A base plane with a zero or non-finite normal is refused with both values (the deformable fit shares the check).
+  ImageType::PointType   point;
+  itk::Vector<double, 3> normal(0.0);
+  point.Fill(1.0);
+  text = dbm_test::ExceptionText([&] { registration->SetBasePlane(point, normal); });
+  EXPECT_NE(text.find("base plane: point [1, 1, 1] and normal [0, 0, 0] must be finite, the normal non-zero"),
+            std::string::npos)
+    << text;
+  EXPECT_FALSE(registration->GetHasBasePlane());
+  normal[2] = -4.0;
+  registration->SetBasePlane(point, normal);
+  EXPECT_TRUE(registration->GetHasBasePlane());
 }
 
 TEST(SymmetricAffineICPRegistration, ReportsProgressAndAborts)

@@ -388,6 +388,10 @@ TEST(TensorMassDeformableMeshFilter, BadInputAndDivergenceGiveClearErrors)
   text = dbm_test::ExceptionText([&] { anyInput->Update(); });
   EXPECT_NE(text.find("AnyInput's input model is an itk::Mesh, not an itk::BiomechanicalModel"), std::string::npos)
     << text;
+  FilterType::VectorType notFiniteNormal(0.0);
+  notFiniteNormal[0] = std::numeric_limits<double>::infinity();
+  text = dbm_test::ExceptionText([&] { filter->SetBasePlane(ModelType::PointType(0.0), notFiniteNormal); });
+  EXPECT_NE(text.find("normal [inf, 0, 0] must be finite, the normal non-zero"), std::string::npos) << text;
   auto noImage = FilterType::New();
   noImage->SetInput(l.source->GetOutput());
   text = dbm_test::ExceptionText([&] { noImage->Update(); });

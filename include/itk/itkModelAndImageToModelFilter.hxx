@@ -20,6 +20,8 @@
 
 #include "itkModelAndImageToModelFilter.h"
 
+#include <cmath>
+
 namespace itk
 {
 template <typename TImage>
@@ -47,6 +49,21 @@ auto
 ModelAndImageToModelFilter<TImage>::GetInput() const -> const ModelType *
 {
   return ModelType::FromInput(this->ProcessObject::GetInput(0), std::string(this->GetNameOfClass()) + "'s input model");
+}
+
+template <typename TImage>
+Vector<double, 3>
+ModelAndImageToModelFilter<TImage>::CheckedUnitNormal(const Point<double, 3> &  point,
+                                                      const Vector<double, 3> & normal) const
+{
+  const double norm = normal.GetNorm();
+  if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(point[0]) || !std::isfinite(point[1]) ||
+      !std::isfinite(point[2]))
+  {
+    itkExceptionMacro("base plane: point " << point << " and normal " << normal
+                                           << " must be finite, the normal non-zero");
+  }
+  return normal / norm;
 }
 
 template <typename TImage>

@@ -43,15 +43,8 @@ void
 TensorMassDeformableMeshFilter<TImage>::SetBasePlane(const ModelType::PointType & point,
                                                      const Vector<double, 3> &    normal)
 {
-  const double norm = normal.GetNorm();
-  if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(point[0]) || !std::isfinite(point[1]) ||
-      !std::isfinite(point[2]))
-  {
-    itkExceptionMacro("base plane: point " << point << " and normal " << normal
-                                           << " must be finite, the normal non-zero");
-  }
+  m_BasePlaneNormal = this->CheckedUnitNormal(point, normal);
   m_BasePlanePoint = point;
-  m_BasePlaneNormal = normal / norm;
   m_HasBasePlane = true;
   this->Modified();
 }
