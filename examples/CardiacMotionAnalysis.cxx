@@ -72,6 +72,8 @@ Usage(const char * name)
     << "  --iterations N     step cap of each local fit (default 1000)\n"
     << "  --rest-shape-updates N  rest-shape updates of each local fit (default 2, see\n"
     << "                     TensorMassDeformableMeshFilter::NumberOfRestShapeUpdates)\n"
+    << "  --hold-apex        bound the cavity's apex at the apical edge of the most apical slice with cavity\n"
+    << "                     (CardiacMotionAnalyzer::HoldApex; off by default)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
     << "Phantom options (with --phantom): --ef F (default 0.55), --frames N, --noise none|gaussian|rician\n"
     << "  (default rician), --snr S (default 20), --seed N\n";
@@ -114,7 +116,7 @@ main(int argc, char * argv[])
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
-  bool        figures = true;
+  bool        figures = true, holdApex = false;
   int         restUpdates = -1;
   for (int i = 1; i < argc; ++i)
   {
@@ -156,6 +158,8 @@ main(int argc, char * argv[])
       seed = dbm_example::ParseCount(option, value(), 0, 4000000000u);
     else if (option == "--no-figures")
       figures = false;
+    else if (option == "--hold-apex")
+      holdApex = true;
     else if (!option.empty() && option[0] == '-')
     {
       std::cerr << "unknown option " << option << " (see --help)\n";
@@ -257,6 +261,7 @@ main(int argc, char * argv[])
     analyzer->SetSequence(sequence);
     analyzer->SetModality(modalityType);
     analyzer->SetSearchExtent(extent);
+    analyzer->SetHoldApex(holdApex);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
     analyzer->Initialize();
     const auto * init = analyzer->GetModifiableInitializer();
@@ -340,6 +345,7 @@ main(int argc, char * argv[])
            << "    \"external_weight\": {\"value\": " << deform->GetExternalWeight()
            << ", \"automatic\": " << (weight > 0.0 ? "false" : "true") << "},\n"
            << "    \"iterations\": {\"value\": " << iterations << ", \"automatic\": false},\n"
+           << "    \"hold_apex\": {\"value\": " << (holdApex ? "true" : "false") << ", \"automatic\": false},\n"
            << "    \"start_frame\": {\"value\": " << init->GetEndDiastolicFrame() << ", \"automatic\": true},\n"
            << "    \"lv_centre_mm\": {\"value\": " << point(init->GetCentre()) << ", \"automatic\": true},\n"
            << "    \"long_axis\": {\"value\": " << vector(init->GetLongAxis()) << ", \"automatic\": true},\n"

@@ -208,6 +208,29 @@ TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
   }
 }
 
+TEST(CardiacMotionAnalyzer, HoldApexBoundsBothStagesByTheInitializersApexPlane)
+{
+  auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::SPECT);
+  sequence->SetNumberOfFrames(5);
+  auto analyzer = AnalyzerType::New();
+  analyzer->SetSequence(sequence->GetOutput());
+  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::SPECT));
+  EXPECT_FALSE(analyzer->GetHoldApex());
+  analyzer->HoldApexOn();
+  analyzer->Initialize();
+  auto *       tracker = analyzer->GetModifiableTracker();
+  const auto * init = analyzer->GetModifiableInitializer();
+  EXPECT_TRUE(tracker->GetModifiableRegistration()->GetHasApexPlane());
+  ASSERT_TRUE(tracker->GetModifiableDeformableFilter()->GetHasApexPlane());
+  EXPECT_EQ(tracker->GetModifiableDeformableFilter()->GetApexPlanePoint(), init->GetApexPlanePoint());
+  EXPECT_LT((tracker->GetModifiableDeformableFilter()->GetApexPlaneNormal() - init->GetBasePlaneNormal()).GetNorm(),
+            1e-12);
+  analyzer->HoldApexOff();
+  analyzer->Initialize();
+  EXPECT_FALSE(tracker->GetModifiableRegistration()->GetHasApexPlane());
+  EXPECT_FALSE(tracker->GetModifiableDeformableFilter()->GetHasApexPlane());
+}
+
 TEST(CardiacMotionAnalyzer, UsageErrorsAreExplained)
 {
   auto analyzer = AnalyzerType::New();

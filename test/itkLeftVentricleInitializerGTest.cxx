@@ -139,6 +139,16 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
                 source->GetTissueIntensity(itk::CardiacPhantom::Tissue::LVMyocardium),
               1.0,
               0.2);
+  // The apex plane bounds the cavity at the apical edge of the most apical slice that shows it: the exact tip is
+  // within a slice of it (the tip lies between that slice's centre and the next one's), and its point is on the
+  // measured axis.
+  const auto   trueTip = phantom->GetCenter() - phantom->GetLongAxis() * phantom->GetEndocardialLongRadius();
+  const double tipToPlane = (trueTip - initializer->GetApexPlanePoint()) * initializer->GetBasePlaneNormal();
+  const auto   fromCentre = initializer->GetApexPlanePoint() - initializer->GetCentre();
+  std::cout << c.Name << ": exact cavity tip " << tipToPlane << " mm from the apex plane (slices "
+            << sequence->GetSpacing()[2] << " mm)" << std::endl;
+  EXPECT_LE(std::abs(tipToPlane), sequence->GetSpacing()[2]);
+  EXPECT_LT((fromCentre - initializer->GetLongAxis() * (fromCentre * initializer->GetLongAxis())).GetNorm(), 1e-9);
   // The generic model set up from the measurements holds the measured cavity, aligned to it.
   auto model = itk::LeftVentricleModelSource::New();
   initializer->ConfigureModelSource(model);

@@ -87,6 +87,23 @@ FaceCentre(const ModelType::PointType & p)
   }
   return onFace == 1 && nearEdge == 1;
 }
+
+// A uniform image (no edges, so no matches) of 40^3 voxels of 3 mm around the generic model.
+ImageType::Pointer
+FlatImage()
+{
+  auto flat = ImageType::New();
+  flat->SetRegions(itk::Size<3>{ { 40, 40, 40 } });
+  ImageType::PointType origin;
+  origin.Fill(-60.0);
+  flat->SetOrigin(origin);
+  ImageType::SpacingType spacing;
+  spacing.Fill(3.0);
+  flat->SetSpacing(spacing);
+  flat->Allocate();
+  flat->FillBuffer(100.0f);
+  return flat;
+}
 } // namespace
 
 TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
@@ -354,17 +371,8 @@ TEST(SymmetricAffineICPRegistration, BadInputGivesClearErrors)
 {
   auto source = itk::LeftVentricleModelSource::New();
   source->Update();
-  auto flat = ImageType::New();
-  flat->SetRegions(itk::Size<3>{ { 40, 40, 40 } });
-  ImageType::PointType origin;
-  origin.Fill(-60.0);
-  flat->SetOrigin(origin);
-  ImageType::SpacingType spacing;
-  spacing.Fill(3.0);
-  flat->SetSpacing(spacing);
-  flat->Allocate();
-  flat->FillBuffer(100.0f);
-  auto registration = RegistrationType::New();
+  const auto flat = FlatImage();
+  auto       registration = RegistrationType::New();
   registration->SetInput(source->GetOutput());
   registration->SetImage(flat);
   std::string text = dbm_test::ExceptionText([&] { registration->Update(); });
@@ -385,6 +393,68 @@ TEST(SymmetricAffineICPRegistration, BadInputGivesClearErrors)
   normal[2] = -4.0;
   registration->SetBasePlane(point, normal);
   EXPECT_TRUE(registration->GetHasBasePlane());
+  normal[2] = std::nan("");
+  text = dbm_test::ExceptionText([&] { registration->SetApexPlane(point, normal); });
+  EXPECT_NE(text.find("apex plane: point [1, 1, 1] and normal [0, 0, nan]"), std::string::npos) << text;
+  EXPECT_FALSE(registration->GetHasApexPlane());
+}
+
+TEST(SymmetricAffineICPRegistration, ApexPlaneBoundsTheCavityOnOneSide)
+{
+  // A flat image gives no matches; the base plane holds the base where it is and a much stiffer apex plane 5 mm
+  // above the cavity's tip (its lowest EndocardiumLV vertex) lifts the model: the rigid stage ends with the tip on
+  // the apex plane and every vertex 5 mm higher (the base's pull is a millionth of the apex's). A plane below the
+  // tip is not active: the model stays where it is.
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  const ModelType * model = source->GetOutput();
+  double            tip = 1e300, base = 0.0;
+  unsigned int      bases = 0;
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    const auto tag = model->GetSurfaceTag(v);
+    if (tag & static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV))
+      tip = std::min(tip, model->GetPoint(v)[2]);
+    if (tag & static_cast<int>(itk::SurfaceTagFlag::Base))
+    {
+      base += model->GetPoint(v)[2];
+      ++bases;
+    }
+  }
+  base /= bases;
+  const auto flat = FlatImage();
+  for (const double lift : { 5.0, -2.0 })
+  {
+    auto registration = RegistrationType::New();
+    registration->SetInput(model);
+    registration->SetImage(flat);
+    registration->SetFinalStage(RegistrationType::StageType::Rigid);
+    registration->SetConvergenceTolerance(1e-6);
+    registration->SetMaximumIterationsPerStage(200);
+    ImageType::PointType   point;
+    itk::Vector<double, 3> up(0.0);
+    up[2] = 1.0;
+    point.Fill(0.0);
+    point[2] = base;
+    registration->SetBasePlane(point, up);
+    point[2] = tip + lift;
+    registration->SetApexPlane(point, 3.0 * up);
+    registration->SetApexPlaneWeight(1e6);
+    registration->Update();
+    const double expected = std::max(lift, 0.0);
+    double       lowest = 1e300;
+    for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+    {
+      const auto p = registration->GetOutput()->GetPoint(v);
+      EXPECT_NEAR(p[2] - model->GetPoint(v)[2], expected, 1e-3) << lift << " vertex " << v;
+      EXPECT_NEAR(p[0], model->GetPoint(v)[0], 1e-3);
+      EXPECT_NEAR(p[1], model->GetPoint(v)[1], 1e-3);
+      if (model->GetSurfaceTag(v) & static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV))
+        lowest = std::min(lowest, p[2]);
+    }
+    EXPECT_NEAR(lowest, tip + expected, 1e-3) << lift;
+    EXPECT_FALSE(registration->GetReachedIterationLimit());
+  }
 }
 
 TEST(SymmetricAffineICPRegistration, ReportsProgressAndAborts)

@@ -573,6 +573,62 @@ TEST(TensorMassDeformableMeshFilter, BasePlaneHoldsTheBase)
   EXPECT_NE(text.find("no vertex of the model is tagged Base"), std::string::npos) << text;
 }
 
+TEST(TensorMassDeformableMeshFilter, ApexPlaneBoundsTheCavityOnOneSide)
+{
+  // The generic model's cavity tip is its lowest EndocardiumLV vertex. With no other force, an apex plane 4 mm
+  // above the tip lifts the model rigidly until no endocardial vertex is below it: by exactly 4 mm. A plane
+  // below the tip exerts nothing: the model does not move at all.
+  auto source = itk::LeftVentricleModelSource::New();
+  source->SetNumberOfLongitudinalLayers(12);
+  source->SetNumberOfCircumferentialSectors(12);
+  source->Update();
+  const ModelType * model = source->GetOutput();
+  double            tip = 1e300;
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+    if (model->GetSurfaceTag(v) & static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV))
+      tip = std::min(tip, model->GetPoint(v)[2]);
+  for (const double lift : { 4.0, -3.0 })
+  {
+    auto filter = FilterType::New();
+    filter->SetInput(model);
+    filter->SetExternalForces(Forces(model->GetNumberOfPoints(), NoForce));
+    ModelType::PointType   point;
+    itk::Vector<double, 3> normal(0.0);
+    point.Fill(5.0); // any point of the plane
+    point[2] = tip + lift;
+    normal[2] = 2.0; // from apex to base; normalised
+    filter->SetApexPlane(point, normal);
+    EXPECT_TRUE(filter->GetHasApexPlane());
+    filter->SetDamping(0.3);
+    filter->SetMaximumNumberOfIterations(20000);
+    filter->SetConvergenceTolerance(1e-6);
+    filter->Update();
+    // The pull fades as the tip nears the plane, so the lift is approached, not reached: within 0.03 mm (the
+    // cap, pushed alone, also lags the rest of the model by as much). Nothing holds the rotation about the axis,
+    // which the plane leaves free and which the mesh's small asymmetry starts: each vertex keeps its distance
+    // to the axis instead of its position. An inactive plane moves nothing.
+    const double expected = std::max(lift, 0.0), tolerance = lift > 0.0 ? 0.03 : 1e-12;
+    double       lowest = 1e300;
+    for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+    {
+      const auto p = filter->GetOutput()->GetPoint(v);
+      EXPECT_NEAR(p[2] - model->GetPoint(v)[2], expected, tolerance) << lift << " vertex " << v;
+      const auto q = model->GetPoint(v);
+      EXPECT_NEAR(std::hypot(p[0], p[1]), std::hypot(q[0], q[1]), tolerance) << lift << " vertex " << v;
+      if (model->GetSurfaceTag(v) & static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV))
+        lowest = std::min(lowest, p[2]);
+    }
+    EXPECT_NEAR(lowest, tip + expected, tolerance) << lift;
+    EXPECT_FALSE(filter->GetReachedIterationLimit()) << filter->GetNumberOfIterations();
+  }
+  // A refused plane names itself.
+  auto                   filter = FilterType::New();
+  itk::Vector<double, 3> zero(0.0);
+  const std::string      text = dbm_test::ExceptionText([&] { filter->SetApexPlane(ModelType::PointType(0.0), zero); });
+  EXPECT_NE(text.find("apex plane: point [0, 0, 0] and normal [0, 0, 0]"), std::string::npos) << text;
+  EXPECT_FALSE(filter->GetHasApexPlane());
+}
+
 TEST(TensorMassDeformableMeshFilter, RunsExactlyWhenItsInputOrItsSearchChanged)
 {
   // source -> fit -> strain (the fit as both the deformed and the reference model): a second Update of the

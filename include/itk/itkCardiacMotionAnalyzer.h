@@ -84,6 +84,15 @@ public:
   /** Search distance of the local fit along the normals, mm (default 10; the ICP searches twice as far). */
   itkSetMacro(SearchExtent, double);
   itkGetConstMacro(SearchExtent, double);
+  /** Bound the cavity's apex by the initialiser's apex plane (the apical edge of the most apical slice with
+   * cavity; SymmetricAffineICPRegistration::SetApexPlane, TensorMassDeformableMeshFilter::SetApexPlane) in the
+   * start-frame registration and in every fit. Off by default: on Sunnybrook SCD0000201 it keeps the affine
+   * stage from stretching the apex a slice past the image (disc EDV 303 to 264 mL, experts 242) but the apical
+   * sections, which the fit then widens onto the epicardial fat, do not contract, and the EF falls from 18 to
+   * 14 % (experts 25.5). Set by Initialize(). */
+  itkSetMacro(HoldApex, bool);
+  itkGetConstMacro(HoldApex, bool);
+  itkBooleanMacro(HoldApex);
 
   /** Optional: a model already fitted to the start frame (e.g. by hand or by DeformModel). Initialize() then
    * tracks from it as it is: no generic model, no start-frame fit. */
@@ -186,6 +195,7 @@ private:
   typename SequenceType::ConstPointer     m_Sequence;
   ModalityType                            m_Modality{ ModalityType::BrightBloodMR };
   double                                  m_SearchExtent{ 10.0 };
+  bool                                    m_HoldApex{ false };
   ModelType::ConstPointer                 m_StartModel;
   int                                     m_StartFrame{ -1 };
   typename InitializerType::Pointer       m_Initializer;

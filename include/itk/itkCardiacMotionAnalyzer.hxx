@@ -95,6 +95,17 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   deform->SetMaximumNumberOfIterations(1000);
   deform->SetConvergenceTolerance(1e-3);
   deform->SetNumberOfRestShapeUpdates(2);
+  if (m_HoldApex)
+  {
+    // The cavity ends within the most apical slice that shows it: across thick slices little else holds the apex.
+    registration->SetApexPlane(m_Initializer->GetApexPlanePoint(), m_Initializer->GetBasePlaneNormal());
+    deform->SetApexPlane(m_Initializer->GetApexPlanePoint(), m_Initializer->GetBasePlaneNormal());
+  }
+  else
+  {
+    registration->RemoveApexPlane();
+    deform->RemoveApexPlane();
+  }
   m_Initialized = true;
 }
 
@@ -265,6 +276,7 @@ CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) co
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "SearchExtent: " << m_SearchExtent << " mm" << std::endl;
+  os << indent << "HoldApex: " << m_HoldApex << std::endl;
   os << indent << "StartModel: " << (m_StartModel ? "given" : "generic, fitted to the start frame") << std::endl;
   os << indent << "StartFrame: " << m_StartFrame << std::endl;
   if (!m_Models.empty())

@@ -166,6 +166,10 @@ public:
     return m_BasePlanePoints;
   }
   itkGetConstReferenceMacro(BasePlaneNormal, VectorType);
+  /** A point of the plane that bounds the cavity at the apex (normal: BasePlaneNormal), on the long axis: the
+   * apical edge of the most apical slice that holds cavity at end-diastole, as the base plane is the basal edge
+   * of the most basal one. */
+  itkGetConstReferenceMacro(ApexPlanePoint, PointType);
   /** The end-diastolic LV cavity (1) on the sequence's spatial grid. */
   itkGetConstObjectMacro(EndDiastolicMask, MaskType);
 
@@ -211,6 +215,7 @@ private:
   double                              m_SpheroidCentreOffset{ 0.0 }; // along the axis from m_Centre
   std::vector<PointType>              m_BasePlanePoints;
   VectorType                          m_BasePlaneNormal;
+  PointType                           m_ApexPlanePoint;
   typename MaskType::Pointer          m_EndDiastolicMask;
   bool                                m_Computed{ false };
   bool                                m_Reorient{ true };

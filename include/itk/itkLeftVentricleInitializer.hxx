@@ -1139,6 +1139,16 @@ LeftVentricleInitializer<TSequence>::Compute()
     m_LongAxis[i] = axis[i];
     m_BasePlaneNormal[i] = baseDirection[i];
   }
+  // The apex's bound, as the base's: the apical edge of the most apical slice that holds cavity, on the axis.
+  {
+    const PointType       q = physical(0, 0, m_ApicalSlice - 0.5 * toBase);
+    const Eigen::Vector3d edge(q[0], q[1], q[2]);
+    const Eigen::Vector3d onAxis = centre + axis * ((edge - centre).dot(baseDirection) / axis.dot(baseDirection));
+    for (unsigned int i = 0; i < 3; ++i)
+    {
+      m_ApexPlanePoint[i] = onAxis[i];
+    }
+  }
 
   // The cavity's spheroid, A(s) = pi rs^2 (1 - (s - s0)^2 / rl^2) along the axis, fitted to the section areas
   // with its tip where the sections vanish: near a spheroid's tip the area is linear in s, so the tip is where
@@ -1428,6 +1438,7 @@ LeftVentricleInitializer<TSequence>::AnalyseReoriented()
   m_SpheroidCentreOffset = nested->m_SpheroidCentreOffset;
   m_BasePlanePoints = nested->m_BasePlanePoints;
   m_BasePlaneNormal = nested->m_BasePlaneNormal;
+  m_ApexPlanePoint = nested->m_ApexPlanePoint;
   // The cavity back on the sequence's grid (nearest voxel of the reoriented one).
   const MaskType * mask = nested->GetEndDiastolicMask();
   for (ImageRegionIteratorWithIndex<MaskType> it(m_EndDiastolicMask, m_EndDiastolicMask->GetLargestPossibleRegion());
@@ -1563,6 +1574,7 @@ LeftVentricleInitializer<TSequence>::PrintSelf(std::ostream & os, Indent indent)
   }
   os << indent << "ED frame: " << m_EndDiastolicFrame << ", ES frame: " << m_EndSystolicFrame << std::endl;
   os << indent << "Slices: apical " << m_ApicalSlice << ", basal " << m_BasalSlice << std::endl;
+  os << indent << "Planes: base normal " << m_BasePlaneNormal << ", apex bound at " << m_ApexPlanePoint << std::endl;
   os << indent << "Centre: " << m_Centre << ", LongAxis: " << m_LongAxis << std::endl;
   os << indent << "Cavity: radius " << m_EndocardialRadius << " mm, long radius " << m_EndocardialLongRadius
      << " mm, base height " << m_BaseHeight << " mm, wall " << m_WallThickness << " mm" << std::endl;

@@ -70,10 +70,11 @@ protected:
   void
   SetImageRequired(bool required);
 
-  /** The unit normal of a plane given by a point and a normal (the base plane the registration and the fit hold
-   * the base to); a non-finite point or normal, or a zero normal, is an error that names both. */
+  /** The unit normal of a plane given by a point and a normal (the base and apex planes of the registration and
+   * the fit; plane names it in the message); a non-finite point or normal, or a zero normal, is an error that
+   * names both. */
   Vector<double, 3>
-  CheckedUnitNormal(const Point<double, 3> & point, const Vector<double, 3> & normal) const;
+  CheckedUnitNormal(const char * plane, const Point<double, 3> & point, const Vector<double, 3> & normal) const;
 
   /** Checks the input model's class before MeshSource copies its information (which fails on a plain itk::Mesh
    * with a message that names neither the stage nor the class expected). */

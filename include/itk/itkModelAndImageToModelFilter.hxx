@@ -53,15 +53,15 @@ ModelAndImageToModelFilter<TImage>::GetInput() const -> const ModelType *
 
 template <typename TImage>
 Vector<double, 3>
-ModelAndImageToModelFilter<TImage>::CheckedUnitNormal(const Point<double, 3> &  point,
+ModelAndImageToModelFilter<TImage>::CheckedUnitNormal(const char * plane, const Point<double, 3> & point,
                                                       const Vector<double, 3> & normal) const
 {
   const double norm = normal.GetNorm();
   if (!(norm > 0.0) || !std::isfinite(norm) || !std::isfinite(point[0]) || !std::isfinite(point[1]) ||
       !std::isfinite(point[2]))
   {
-    itkExceptionMacro("base plane: point " << point << " and normal " << normal
-                                           << " must be finite, the normal non-zero");
+    itkExceptionMacro(<< plane << " plane: point " << point << " and normal " << normal
+                      << " must be finite, the normal non-zero");
   }
   return normal / norm;
 }

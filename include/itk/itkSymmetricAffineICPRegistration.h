@@ -149,6 +149,23 @@ public:
   itkGetConstMacro(HasBasePlane, bool);
   itkSetMacro(BasePlaneWeight, double);
   itkGetConstMacro(BasePlaneWeight, double);
+  /** Beyond the paper: a plane that bounds the cavity at the apex, its normal pointing from apex to base. An
+   * EndocardiumLV vertex that the transform puts on the apical side of the plane is matched to its projection on
+   * it (weight ApexPlaneWeight); the others are free. Across thick slices the image barely resolves the apex
+   * (its through-plane matches weigh little) while the in-plane ones, where the generic apex is narrower than the
+   * real one, pull it outwards: an affine stage answers by stretching the cavity beyond the last slice with
+   * cavity, which this bound prevents. */
+  void
+  SetApexPlane(const Point<double, 3> & point, const Vector<double, 3> & normal);
+  void
+  RemoveApexPlane()
+  {
+    m_HasApexPlane = false;
+    this->Modified();
+  }
+  itkGetConstMacro(HasApexPlane, bool);
+  itkSetMacro(ApexPlaneWeight, double);
+  itkGetConstMacro(ApexPlaneWeight, double);
   /** True when a stage of the last run stopped at MaximumIterationsPerStage rather than by convergence. */
   itkGetConstMacro(ReachedIterationLimit, bool);
 
@@ -196,6 +213,10 @@ private:
   Point<double, 3>             m_BasePlanePoint;
   Vector<double, 3>            m_BasePlaneNormal;
   double                       m_BasePlaneWeight{ 1.0 };
+  bool                         m_HasApexPlane{ false };
+  Point<double, 3>             m_ApexPlanePoint;
+  Vector<double, 3>            m_ApexPlaneNormal;
+  double                       m_ApexPlaneWeight{ 1.0 };
   bool                         m_ReachedIterationLimit{ false };
 };
 } // namespace itk

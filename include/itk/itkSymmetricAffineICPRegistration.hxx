@@ -37,6 +37,9 @@ SymmetricAffineICPRegistration<TImage>::SymmetricAffineICPRegistration()
   m_BasePlanePoint.Fill(0.0);
   m_BasePlaneNormal.Fill(0.0);
   m_BasePlaneNormal[2] = 1.0;
+  m_ApexPlanePoint.Fill(0.0);
+  m_ApexPlaneNormal.Fill(0.0);
+  m_ApexPlaneNormal[2] = 1.0;
 }
 
 template <typename TImage>
@@ -63,9 +66,19 @@ template <typename TImage>
 void
 SymmetricAffineICPRegistration<TImage>::SetBasePlane(const Point<double, 3> & point, const Vector<double, 3> & normal)
 {
-  m_BasePlaneNormal = this->CheckedUnitNormal(point, normal);
+  m_BasePlaneNormal = this->CheckedUnitNormal("base", point, normal);
   m_BasePlanePoint = point;
   m_HasBasePlane = true;
+  this->Modified();
+}
+
+template <typename TImage>
+void
+SymmetricAffineICPRegistration<TImage>::SetApexPlane(const Point<double, 3> & point, const Vector<double, 3> & normal)
+{
+  m_ApexPlaneNormal = this->CheckedUnitNormal("apex", point, normal);
+  m_ApexPlanePoint = point;
+  m_HasApexPlane = true;
   this->Modified();
 }
 
@@ -214,19 +227,32 @@ SymmetricAffineICPRegistration<TImage>::GenerateData()
           distance += std::abs(matches[s].Distance);
         }
       }
-      if (m_HasBasePlane)
-      {
+      // The planes as matches: each tagged vertex to its projection (the apex plane only pulls a vertex back).
+      const auto planeMatches = [&](SurfaceTagFlag            tag,
+                                    const Point<double, 3> &  point,
+                                    const Vector<double, 3> & normal,
+                                    double                    weight,
+                                    bool                      oneSided) {
         for (IdentifierType v = 0; v < original.size(); ++v)
         {
-          if (input->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base))
+          const auto & p = positions[v];
+          const double height = (p - point) * normal;
+          if ((input->GetSurfaceTag(v) & static_cast<int>(tag)) && (!oneSided || height < 0.0))
           {
-            const auto & p = positions[v];
-            const auto   q = p - m_BasePlaneNormal * ((p - m_BasePlanePoint) * m_BasePlaneNormal);
+            const auto q = p - normal * height;
             m.emplace_back(original[v][0], original[v][1], original[v][2]);
             d.emplace_back(q[0], q[1], q[2]);
-            w.push_back(m_BasePlaneWeight);
+            w.push_back(weight);
           }
         }
+      };
+      if (m_HasBasePlane)
+      {
+        planeMatches(SurfaceTagFlag::Base, m_BasePlanePoint, m_BasePlaneNormal, m_BasePlaneWeight, false);
+      }
+      if (m_HasApexPlane)
+      {
+        planeMatches(SurfaceTagFlag::EndocardiumLV, m_ApexPlanePoint, m_ApexPlaneNormal, m_ApexPlaneWeight, true);
       }
       m_NumberOfMatches = m.size();
       m_MeanMatchDistance = m.empty() ? 0.0 : distance / m.size();
@@ -323,6 +349,8 @@ SymmetricAffineICPRegistration<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
      << m_BasePlaneNormal << ", weight " << m_BasePlaneWeight << ")" << std::endl;
+  os << indent << "ApexPlane: " << (m_HasApexPlane ? "set" : "none") << " (point " << m_ApexPlanePoint << ", normal "
+     << m_ApexPlaneNormal << ", weight " << m_ApexPlaneWeight << ")" << std::endl;
   os << indent << "InitialTransform: " << (this->GetInitialTransform() ? "set" : "none (identity)") << std::endl;
   os << indent << "StageExtentScale: " << m_StageExtentScale[0] << ", " << m_StageExtentScale[1] << ", "
      << m_StageExtentScale[2] << std::endl;

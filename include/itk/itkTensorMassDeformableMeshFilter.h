@@ -178,6 +178,23 @@ public:
   itkGetConstReferenceMacro(BasePlaneNormal, VectorType);
   itkSetMacro(BasePlaneWeight, double);
   itkGetConstMacro(BasePlaneWeight, double);
+  /** Beyond the paper: a plane that bounds the cavity at the apex, its unit normal pointing from apex to base. An
+   * EndocardiumLV vertex on the apical side of the plane is pulled back to it like a base vertex (weight
+   * ApexPlaneWeight); the others are free. Thick slices barely resolve the apex, so that nothing else stops the
+   * cavity from growing past the last slice that shows it. */
+  void
+  SetApexPlane(const ModelType::PointType & point, const Vector<double, 3> & normal);
+  void
+  RemoveApexPlane()
+  {
+    m_HasApexPlane = false;
+    this->Modified();
+  }
+  itkGetConstMacro(HasApexPlane, bool);
+  itkGetConstReferenceMacro(ApexPlanePoint, ModelType::PointType);
+  itkGetConstReferenceMacro(ApexPlaneNormal, VectorType);
+  itkSetMacro(ApexPlaneWeight, double);
+  itkGetConstMacro(ApexPlaneWeight, double);
 
   /** Fixed external forces (one per vertex, finite) instead of the image forces; empty to use the image. */
   void
@@ -271,6 +288,7 @@ private:
     std::vector<Vector3>                            X;
     std::vector<char>                               Fixed;
     std::vector<char>                               Base;            // vertices tagged Base
+    std::vector<char>                               Endocardium;     // vertices tagged EndocardiumLV
     std::vector<Matrix3>                            InverseDiagonal; // K_vv^-1
     bool                                            ImageForces{ false };
     std::vector<Vector3>                            FixedForces; // the fixed external forces, if given
@@ -326,6 +344,10 @@ private:
   ModelType::PointType              m_BasePlanePoint;
   VectorType                        m_BasePlaneNormal;
   double                            m_BasePlaneWeight{ 1.0 };
+  bool                              m_HasApexPlane{ false };
+  ModelType::PointType              m_ApexPlanePoint;
+  VectorType                        m_ApexPlaneNormal;
+  double                            m_ApexPlaneWeight{ 1.0 };
   unsigned int                      m_NumberOfRestShapeUpdates{ 0 };
   unsigned int                      m_RestShapeUpdatesDone{ 0 };
   double                            m_StableTimeStep{ 0.0 };

@@ -36,6 +36,9 @@ TensorMassDeformableMeshFilter<TImage>::TensorMassDeformableMeshFilter()
   m_BasePlanePoint.Fill(0.0);
   m_BasePlaneNormal.Fill(0.0);
   m_BasePlaneNormal[2] = 1.0;
+  m_ApexPlanePoint.Fill(0.0);
+  m_ApexPlaneNormal.Fill(0.0);
+  m_ApexPlaneNormal[2] = 1.0;
 }
 
 template <typename TImage>
@@ -43,9 +46,20 @@ void
 TensorMassDeformableMeshFilter<TImage>::SetBasePlane(const ModelType::PointType & point,
                                                      const Vector<double, 3> &    normal)
 {
-  m_BasePlaneNormal = this->CheckedUnitNormal(point, normal);
+  m_BasePlaneNormal = this->CheckedUnitNormal("base", point, normal);
   m_BasePlanePoint = point;
   m_HasBasePlane = true;
+  this->Modified();
+}
+
+template <typename TImage>
+void
+TensorMassDeformableMeshFilter<TImage>::SetApexPlane(const ModelType::PointType & point,
+                                                     const Vector<double, 3> &    normal)
+{
+  m_ApexPlaneNormal = this->CheckedUnitNormal("apex", point, normal);
+  m_ApexPlanePoint = point;
+  m_HasApexPlane = true;
   this->Modified();
 }
 
@@ -128,9 +142,11 @@ TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem
     problem.Fibres[c] = norm > 0.0 ? Vector3(Vector3(f[0], f[1], f[2]) / norm) : Vector3(Vector3::Zero());
   }
   problem.Base.assign(n, 0);
+  problem.Endocardium.assign(n, 0);
   for (SizeValueType v = 0; v < n; ++v)
   {
     problem.Base[v] = (input->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base)) != 0;
+    problem.Endocardium[v] = (input->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::EndocardiumLV)) != 0;
   }
   if (m_HasBasePlane && std::find(problem.Base.begin(), problem.Base.end(), 1) == problem.Base.end())
   {
@@ -188,19 +204,32 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(const Problem & pr
 {
   const SizeValueType n = problem.X.size();
   forces = problem.ImageForces ? std::vector<Vector3>(n, Vector3::Zero()) : problem.FixedForces;
-  if (m_HasBasePlane)
-  {
-    const Vector3 origin(m_BasePlanePoint[0], m_BasePlanePoint[1], m_BasePlanePoint[2]);
-    const Vector3 normal(m_BasePlaneNormal[0], m_BasePlaneNormal[1], m_BasePlaneNormal[2]);
+  // The planes pull their vertices along the normal towards them (the apex plane only pulls a vertex back), with
+  // the stiffness along the normal as scale, as the image forces do.
+  const auto planeForces = [&](const std::vector<char> &    tagged,
+                               const ModelType::PointType & point,
+                               const VectorType &           planeNormal,
+                               double                       weight,
+                               bool                         oneSided) {
+    const Vector3 origin(point[0], point[1], point[2]);
+    const Vector3 normal(planeNormal[0], planeNormal[1], planeNormal[2]);
     for (SizeValueType v = 0; v < n; ++v)
     {
-      if (problem.Base[v])
+      const double distance = normal.dot(origin - problem.X[v]); // > 0: on the side the normal points away from
+      if (tagged[v] && (!oneSided || distance > 0.0))
       {
-        const double distance = normal.dot(origin - problem.X[v]);
         const double stiffness = 1.0 / normal.dot(problem.InverseDiagonal[v] * normal);
-        forces[v] += m_BasePlaneWeight * stiffness * distance * normal;
+        forces[v] += weight * stiffness * distance * normal;
       }
     }
+  };
+  if (m_HasBasePlane)
+  {
+    planeForces(problem.Base, m_BasePlanePoint, m_BasePlaneNormal, m_BasePlaneWeight, false);
+  }
+  if (m_HasApexPlane)
+  {
+    planeForces(problem.Endocardium, m_ApexPlanePoint, m_ApexPlaneNormal, m_ApexPlaneWeight, true);
   }
   if (!problem.ImageForces)
   {
@@ -315,7 +344,8 @@ TensorMassDeformableMeshFilter<TImage>::EstimateStableTimeStep(const Problem &  
   lambda *= 1.05; // margin on the estimate
   // The external springs: stiffness at most w along a normal, which preconditioned adds at most w to the
   // eigenvalues and with lumped masses at most w lambda (each vertex block is bounded by lambda M_vv).
-  double external = m_HasBasePlane ? m_BasePlaneWeight : 0.0; // a base vertex can also be a matched one
+  // A base or apex vertex can also be a matched one.
+  double external = std::max(m_HasBasePlane ? m_BasePlaneWeight : 0.0, m_HasApexPlane ? m_ApexPlaneWeight : 0.0);
   if (problem.ImageForces)
   {
     double regionScale = 1.0;
@@ -618,6 +648,8 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
      << m_BasePlaneNormal << ", weight " << m_BasePlaneWeight << ")" << std::endl;
+  os << indent << "ApexPlane: " << (m_HasApexPlane ? "set" : "none") << " (point " << m_ApexPlanePoint << ", normal "
+     << m_ApexPlaneNormal << ", weight " << m_ApexPlaneWeight << ")" << std::endl;
   os << indent << "Materials: " << m_Materials.size() << ", region scales: " << m_RegionScales.size()
      << ", fixed vertices: " << m_FixedVertices.size() << ", rest positions: " << m_RestPositions.size()
      << ", fixed forces: " << m_FixedForces.size() << std::endl;
