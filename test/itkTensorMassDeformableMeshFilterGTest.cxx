@@ -621,10 +621,24 @@ TEST(TensorMassDeformableMeshFilter, ApexPlaneBoundsTheCavityOnOneSide)
     EXPECT_NEAR(lowest, tip + expected, tolerance) << lift;
     EXPECT_FALSE(filter->GetReachedIterationLimit()) << filter->GetNumberOfIterations();
   }
-  // A refused plane names itself.
-  auto                   filter = FilterType::New();
+  // A model without endocardial vertices cannot be bounded, and a refused plane names itself.
+  auto filter = FilterType::New();
+  auto untagged = ModelType::New();
+  untagged->DeepCopy(model);
+  untagged->RemovePointArray(ModelType::SurfaceTagName);
+  filter->SetInput(untagged);
+  filter->SetExternalForces(Forces(model->GetNumberOfPoints(), NoForce));
+  ModelType::PointType below(0.0);
+  below[2] = tip - 1.0;
+  itk::Vector<double, 3> up(0.0);
+  up[2] = 1.0;
+  filter->SetApexPlane(below, up);
+  std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("an apex plane is set but no vertex of the model is tagged EndocardiumLV"), std::string::npos)
+    << text;
+  filter->RemoveApexPlane();
   itk::Vector<double, 3> zero(0.0);
-  const std::string      text = dbm_test::ExceptionText([&] { filter->SetApexPlane(ModelType::PointType(0.0), zero); });
+  text = dbm_test::ExceptionText([&] { filter->SetApexPlane(ModelType::PointType(0.0), zero); });
   EXPECT_NE(text.find("apex plane: point [0, 0, 0] and normal [0, 0, 0]"), std::string::npos) << text;
   EXPECT_FALSE(filter->GetHasApexPlane());
 }

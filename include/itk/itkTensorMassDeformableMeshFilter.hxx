@@ -152,6 +152,11 @@ TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem
   {
     itkExceptionMacro("a base plane is set but no vertex of the model is tagged Base");
   }
+  if (m_HasApexPlane &&
+      std::find(problem.Endocardium.begin(), problem.Endocardium.end(), 1) == problem.Endocardium.end())
+  {
+    itkExceptionMacro("an apex plane is set but no vertex of the model is tagged EndocardiumLV");
+  }
   problem.Fixed.assign(n, 0);
   for (const auto v : m_FixedVertices)
   {
