@@ -1458,8 +1458,12 @@ private:
     XMLArray record;
     record.Name = name;
     record.Parent = parent;
+    // VTK reads an array from the appended data whenever it has an offset, whatever its format says (a file
+    // whose format attribute was lost still has its compressed blocks read): screen it as VTK will read it.
     const auto format = tag.Attributes.find("format");
-    record.Format = format == tag.Attributes.end() ? std::string("ascii") : format->second;
+    record.Format = tag.Attributes.count("offset") != 0 ? std::string("appended")
+                    : format == tag.Attributes.end()    ? std::string("ascii")
+                                                        : format->second;
     record.Type = type->second;
     record.InlinePosition = m_Position;
     record.Piece = m_PieceCells.empty() ? 0 : m_PieceCells.size() - 1;
