@@ -453,7 +453,9 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       }
     }
     // Backtracking, per vertex: the vertices of a tetrahedron that this step would shrink below a tenth of its
-    // rest volume have their step halved, up to 8 times, then are held where they are; the others move on.
+    // rest volume have their step halved, up to 8 times, then are held where they are; the others move on. Holding
+    // a vertex changes its other tetrahedra, so holding goes on until no tetrahedron collapses (it ends: a
+    // tetrahedron whose four vertices are held keeps its current, positive volume).
     for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
     {
       current[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.X);
@@ -466,7 +468,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     SizeValueType worst = 0;
     double        worstVolume = 0.0;
     bool          held = false;
-    for (unsigned int attempt = 0; attempt <= halvings + 1; ++attempt)
+    for (unsigned int attempt = 0;; ++attempt)
     {
       std::fill(marked.begin(), marked.end(), 0);
       bool any = false;
