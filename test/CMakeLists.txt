@@ -13,6 +13,7 @@ set(DBM_GTESTS
   itkMeshToImageRasterizerGTest.cxx
   itkImageToModelDataFilterGTest.cxx
   itkPointSetTransformEstimationGTest.cxx
+  itkSliceIntensityNormalizationImageFilterGTest.cxx
   itkSymmetricAffineICPRegistrationGTest.cxx
   itkTensorMassStiffnessGTest.cxx
   itkTensorMassDeformableMeshFilterGTest.cxx
