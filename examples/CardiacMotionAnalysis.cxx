@@ -74,6 +74,8 @@ Usage(const char * name)
     << "                     TensorMassDeformableMeshFilter::NumberOfRestShapeUpdates)\n"
     << "  --hold-apex        bound the cavity's apex at the apical edge of the most apical slice with cavity\n"
     << "                     (CardiacMotionAnalyzer::HoldApex; off by default)\n"
+    << "  --no-slice-normalization  fit the slices as they are, without evening out their intensity levels\n"
+    << "                     (CardiacMotionAnalyzer::NormalizeSliceIntensities; on by default)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
     << "Phantom options (with --phantom): --ef F (default 0.55), --frames N, --noise none|gaussian|rician\n"
     << "  (default rician), --snr S (default 20), --seed N\n";
@@ -116,7 +118,7 @@ main(int argc, char * argv[])
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
-  bool        figures = true, holdApex = false;
+  bool        figures = true, holdApex = false, normalizeSlices = true;
   int         restUpdates = -1;
   for (int i = 1; i < argc; ++i)
   {
@@ -160,6 +162,8 @@ main(int argc, char * argv[])
       figures = false;
     else if (option == "--hold-apex")
       holdApex = true;
+    else if (option == "--no-slice-normalization")
+      normalizeSlices = false;
     else if (!option.empty() && option[0] == '-')
     {
       std::cerr << "unknown option " << option << " (see --help)\n";
@@ -262,6 +266,7 @@ main(int argc, char * argv[])
     analyzer->SetModality(modalityType);
     analyzer->SetSearchExtent(extent);
     analyzer->SetHoldApex(holdApex);
+    analyzer->SetNormalizeSliceIntensities(normalizeSlices);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
     analyzer->Initialize();
     const auto * init = analyzer->GetModifiableInitializer();
@@ -307,6 +312,14 @@ main(int argc, char * argv[])
         text << std::setprecision(6) << "[" << p[0] << ", " << p[1] << ", " << p[2] << "]";
         return text.str();
       };
+      const auto numbers = [](const std::vector<double> & values) {
+        std::ostringstream text;
+        text << std::setprecision(6) << "[";
+        for (size_t k = 0; k < values.size(); ++k)
+          text << (k ? ", " : "") << values[k];
+        text << "]";
+        return text.str();
+      };
       std::string quotedInput;
       for (const char c : inputDescription)
       {
@@ -346,6 +359,10 @@ main(int argc, char * argv[])
            << ", \"automatic\": " << (weight > 0.0 ? "false" : "true") << "},\n"
            << "    \"iterations\": {\"value\": " << iterations << ", \"automatic\": false},\n"
            << "    \"hold_apex\": {\"value\": " << (holdApex ? "true" : "false") << ", \"automatic\": false},\n"
+           << "    \"slice_normalization\": {\"value\": " << (normalizeSlices ? "true" : "false")
+           << ", \"automatic\": false},\n"
+           << "    \"slice_intensity_scales\": {\"value\": " << numbers(analyzer->GetSliceIntensityScales())
+           << ", \"automatic\": true},\n"
            << "    \"start_frame\": {\"value\": " << init->GetEndDiastolicFrame() << ", \"automatic\": true},\n"
            << "    \"lv_centre_mm\": {\"value\": " << point(init->GetCentre()) << ", \"automatic\": true},\n"
            << "    \"long_axis\": {\"value\": " << vector(init->GetLongAxis()) << ", \"automatic\": true},\n"

@@ -31,6 +31,7 @@
 #include "itkMeshToImageRasterizer.h"
 #include "itkMyocardialStrainFilter.h"
 #include "itkPointSetTransformEstimation.h"
+#include "itkSliceIntensityNormalizationImageFilter.h"
 #include "itkSymmetricAffineICPRegistration.h"
 #include "itkTemporalMeshTracker.h"
 #include "itkTensorMassDeformableMeshFilter.h"
@@ -109,7 +110,7 @@ TEST(BoundaryPointSearch, BasicObjectMethods)
 TEST(CardiacMotionAnalyzer, BasicObjectMethods)
 {
   auto object = itk::CardiacMotionAnalyzer<SequenceType>::New();
-  DBM_EXERCISE(object, CardiacMotionAnalyzer, Object, "SearchExtent", "StartFrame");
+  DBM_EXERCISE(object, CardiacMotionAnalyzer, Object, "SearchExtent", "StartFrame", "NormalizeSliceIntensities");
 }
 
 TEST(CardiacPhantom, BasicObjectMethods)
@@ -160,6 +161,12 @@ TEST(MyocardialStrainFilter, BasicObjectMethods)
 {
   auto object = itk::MyocardialStrainFilter::New();
   DBM_EXERCISE(object, MyocardialStrainFilter, MeshToMeshFilter, "Materials");
+}
+
+TEST(SliceIntensityNormalizationImageFilter, BasicObjectMethods)
+{
+  auto object = itk::SliceIntensityNormalizationImageFilter<SequenceType>::New();
+  DBM_EXERCISE(object, SliceIntensityNormalizationImageFilter, ImageToImageFilter, "SliceDimension", "Scales");
 }
 
 TEST(SymmetricAffineICPRegistration, BasicObjectMethods)

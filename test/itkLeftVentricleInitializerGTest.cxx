@@ -195,6 +195,59 @@ INSTANTIATE_TEST_SUITE_P(
     return name;
   });
 
+TEST(LeftVentricleInitializer, MeasuresTheShadingAcrossTheStack)
+{
+  // The phantom's long-axis shading, 1 + A (0.5 - u) at long-axis position u, is uniform over each slice of the
+  // untilted heart: each LV slice's scale relative to the middle one's is the exact ratio of the shading at the
+  // slices' centres on the axis (A = 0.3: the apex 1.35 times as bright as the base; Rician noise, SNR 20), the
+  // partial-volume apical section included (its own blood level reads 25 % dim: the trend across the stack is
+  // what is measured).
+  auto source = SourceType::New();
+  source->SetGridPreset(SourceType::GridPresetType::BFFE256x256x18);
+  source->SetNoise(SourceType::NoiseType::Rician);
+  source->SetSignalToNoiseRatio(20.0);
+  const double amplitude = 0.3;
+  source->SetShadingAmplitude(amplitude);
+  itk::Size<3> size = source->GetSize();
+  size[0] = size[1] = 128;
+  source->SetSizeKeepingCentre(size);
+  source->Update();
+  SequenceType::Pointer sequence = source->GetOutput();
+  sequence->DisconnectPipeline();
+  auto initializer = InitializerType::New();
+  initializer->SetSequence(sequence);
+  initializer->Compute();
+  const auto & scales = initializer->GetSliceIntensityScales();
+  ASSERT_EQ(scales.size(), sequence->GetLargestPossibleRegion().GetSize(2));
+  const auto shading = [&](unsigned int k) {
+    // The slice's point on the phantom's axis.
+    itk::ContinuousIndex<double, 4> index;
+    index[0] = index[1] = 0.0;
+    index[2] = k;
+    index[3] = 0.0;
+    SequenceType::PointType p4;
+    sequence->TransformContinuousIndexToPhysicalPoint(index, p4);
+    itk::CardiacPhantom::PointType p;
+    for (unsigned int i = 0; i < 3; ++i)
+      p[i] = p4[i];
+    const auto & phantom = *source->GetModifiablePhantom();
+    const auto   onAxis =
+      phantom.GetCenter() + phantom.GetLongAxis() * ((p - phantom.GetCenter()) * phantom.GetLongAxis());
+    return 1.0 + amplitude * (0.5 - phantom.GetLongAxisPosition(onAxis));
+  };
+  const unsigned int lo = std::min(initializer->GetApicalSlice(), initializer->GetBasalSlice());
+  const unsigned int hi = std::max(initializer->GetApicalSlice(), initializer->GetBasalSlice());
+  const unsigned int mid = (lo + hi) / 2;
+  double             worst = 0.0;
+  for (unsigned int k = lo; k <= hi; ++k)
+  {
+    const double measured = scales[k] / scales[mid], exact = shading(k) / shading(mid);
+    std::cout << "slice " << k << ": scale ratio " << measured << " (exact " << exact << ")" << std::endl;
+    worst = std::max(worst, std::abs(measured / exact - 1.0));
+  }
+  EXPECT_LT(worst, 0.03);
+}
+
 TEST(LeftVentricleInitializer, FindsTheVentricleOfTheSunnybrookPatients)
 {
   if (!dbm_sunnybrook::Available())

@@ -21,6 +21,7 @@
 #include "itkLeftVentricleInitializer.h"
 #include "itkLeftVentricleModelSource.h"
 #include "itkMyocardialStrainFilter.h"
+#include "itkSliceIntensityNormalizationImageFilter.h"
 #include "itkTemporalMeshTracker.h"
 #include "itkVentricularFunction.h"
 
@@ -37,7 +38,9 @@ namespace itk
  * cardiac function quantified (section 6): cavity volumes, EDV, ESV, SV, EF, myocardial mass, and strain relative
  * to end-diastole per tetrahedron, per AHA segment and globally (GLS, GCS, GRS).
  *
- * Initialize() runs the initialiser, builds the generic model with the measured cavity and wall, and configures
+ * Initialize() runs the initialiser, evens out the slices' intensity levels (coil shading across the stack, from
+ * the initialiser's per-slice levels, then the initialiser runs again on the corrected sequence), builds the
+ * generic model with the measured cavity and wall, and configures
  * the tracker: the model's initial transform, the boundary criteria from the measured intensity levels, and
  * per-frame base planes, so that the basal rim stays at the most basal slice that holds LV cavity on both the
  * ICP and the local fit. Between Initialize() and Track() every stage can be adjusted (GetModifiableTracker,
@@ -69,6 +72,7 @@ public:
   using SequenceType = TSequence;
   using InitializerType = LeftVentricleInitializer<TSequence>;
   using TrackerType = TemporalMeshTracker<TSequence>;
+  using NormalizationType = SliceIntensityNormalizationImageFilter<TSequence>;
   using ModalityType = typename InitializerType::ModalityType;
   using ModelType = BiomechanicalModel;
   using StrainMeans = MyocardialStrainFilter::StrainMeans;
@@ -86,13 +90,27 @@ public:
   itkGetConstMacro(SearchExtent, double);
   /** Bound the cavity's apex by the initialiser's apex plane (the apical edge of the most apical slice with
    * cavity; SymmetricAffineICPRegistration::SetApexPlane, TensorMassDeformableMeshFilter::SetApexPlane) in the
-   * start-frame registration and in every fit. Off by default: on Sunnybrook SCD0000201 it keeps the affine
+   * start-frame registration and in every fit. Off by default: on Sunnybrook SCD0000201 (measured before the
+   * slice normalisation) it keeps the affine
    * stage from stretching the apex a slice past the image (disc EDV 303 to 264 mL, experts 242) but the apical
    * sections, which the fit then widens onto the epicardial fat, do not contract, and the EF falls from 18 to
    * 14 % (experts 25.5). Set by Initialize(). */
   itkSetMacro(HoldApex, bool);
   itkGetConstMacro(HoldApex, bool);
   itkBooleanMacro(HoldApex);
+  /** Divide each slice by the initialiser's level for it before the fit (LeftVentricleInitializer::
+   * GetSliceIntensityScales, SliceIntensityNormalizationImageFilter), so that the boundary criteria, measured once
+   * for the heart, hold on every slice (default on). On Sunnybrook SCD0000201, whose blood pool is twice as bright
+   * at the apex as at the base, the apical myocardium read as blood and the cavity grew onto the wall. */
+  itkSetMacro(NormalizeSliceIntensities, bool);
+  itkGetConstMacro(NormalizeSliceIntensities, bool);
+  itkBooleanMacro(NormalizeSliceIntensities);
+  /** The scales the fit's sequence was divided by, one per slice (empty when not normalised); set by Initialize(). */
+  const std::vector<double> &
+  GetSliceIntensityScales() const
+  {
+    return m_SliceIntensityScales;
+  }
 
   /** Optional: a model already fitted to the start frame (e.g. by hand or by DeformModel). Initialize() then
    * tracks from it as it is: no generic model, no start-frame fit. */
@@ -196,11 +214,14 @@ private:
   ModalityType                            m_Modality{ ModalityType::BrightBloodMR };
   double                                  m_SearchExtent{ 10.0 };
   bool                                    m_HoldApex{ false };
+  bool                                    m_NormalizeSliceIntensities{ true };
+  std::vector<double>                     m_SliceIntensityScales;
   ModelType::ConstPointer                 m_StartModel;
   int                                     m_StartFrame{ -1 };
   typename InitializerType::Pointer       m_Initializer;
   LeftVentricleModelSource::Pointer       m_ModelSource;
   typename TrackerType::Pointer           m_Tracker;
+  typename NormalizationType::Pointer     m_Normalization;
   std::vector<ModelType::Pointer>         m_Models;
   std::vector<double>                     m_CavityVolumes;
   std::vector<double>                     m_ImagedCavityVolumes;

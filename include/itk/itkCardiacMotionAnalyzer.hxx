@@ -22,6 +22,7 @@
 
 #include "itkTetrahedralMeshTopology.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace itk
@@ -31,6 +32,7 @@ CardiacMotionAnalyzer<TSequence>::CardiacMotionAnalyzer()
   : m_Initializer(InitializerType::New())
   , m_ModelSource(LeftVentricleModelSource::New())
   , m_Tracker(TrackerType::New())
+  , m_Normalization(NormalizationType::New())
 {}
 
 template <typename TSequence>
@@ -49,6 +51,21 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   m_Initializer->SetModality(m_Modality);
   // Compute() brings the sequence's information up to date (its size may be unknown before, when streamed).
   m_Initializer->Compute();
+  // The fit reads the sequence through the slice normalisation, streamed frame by frame like the sequence itself.
+  const SequenceType * analysed = m_Sequence;
+  m_SliceIntensityScales.clear();
+  const auto & scales = m_Initializer->GetSliceIntensityScales();
+  if (m_NormalizeSliceIntensities &&
+      std::any_of(scales.begin(), scales.end(), [](double scale) { return scale != 1.0; }))
+  {
+    m_SliceIntensityScales = scales;
+    m_Normalization->SetInput(m_Sequence);
+    m_Normalization->SetScales(m_SliceIntensityScales);
+    analysed = m_Normalization->GetOutput();
+    // Measured again on the even slices: the levels the boundary criteria use are then every slice's.
+    m_Initializer->SetSequence(analysed);
+    m_Initializer->Compute();
+  }
   const unsigned int frames = static_cast<unsigned int>(m_Sequence->GetLargestPossibleRegion().GetSize(3));
   if (m_StartFrame >= static_cast<int>(frames))
   {
@@ -65,7 +82,7 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
     planes[t].Point = m_Initializer->GetBasePlanePoints()[t];
     planes[t].Normal = m_Initializer->GetBasePlaneNormal();
   }
-  m_Tracker->SetImage(m_Sequence);
+  m_Tracker->SetImage(analysed);
   m_Tracker->SetStartFrame(m_StartFrame >= 0 ? static_cast<unsigned int>(m_StartFrame)
                                              : m_Initializer->GetEndDiastolicFrame());
   if (m_StartModel)
@@ -277,6 +294,13 @@ CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) co
   Superclass::PrintSelf(os, indent);
   os << indent << "SearchExtent: " << m_SearchExtent << " mm" << std::endl;
   os << indent << "HoldApex: " << m_HoldApex << std::endl;
+  os << indent << "NormalizeSliceIntensities: " << m_NormalizeSliceIntensities << std::endl;
+  os << indent << "SliceIntensityScales:";
+  for (const double scale : m_SliceIntensityScales)
+  {
+    os << ' ' << scale;
+  }
+  os << std::endl;
   os << indent << "StartModel: " << (m_StartModel ? "given" : "generic, fitted to the start frame") << std::endl;
   os << indent << "StartFrame: " << m_StartFrame << std::endl;
   if (!m_Models.empty())

@@ -170,6 +170,18 @@ public:
    * apical edge of the most apical slice that holds cavity at end-diastole, as the base plane is the basal edge
    * of the most basal one. */
   itkGetConstReferenceMacro(ApexPlanePoint, PointType);
+  /** Per slice of the sequence (its third axis), the coil shading across the stack at end-diastole: the level of
+   * the bright class (the blood pool for BrightBloodMR, the myocardium otherwise) in each slice with cavity, or,
+   * for a slice more than 10 % off the trend of the others (ln(level) quadratic in the slice index, weighted by the
+   * pixels measured; the partial-volume apex), the trend's; relative to the trend at the ventricle's middle. Dividing
+   * each slice by its scale (SliceIntensityNormalizationImageFilter) gives every slice the levels
+   * ConfigureBoundarySearch uses. Beyond the slices with cavity the scale stays at the end values; all 1 when the
+   * sequence was analysed on a reoriented grid. */
+  const std::vector<double> &
+  GetSliceIntensityScales() const
+  {
+    return m_SliceIntensityScales;
+  }
   /** The end-diastolic LV cavity (1) on the sequence's spatial grid. */
   itkGetConstObjectMacro(EndDiastolicMask, MaskType);
 
@@ -216,6 +228,7 @@ private:
   std::vector<PointType>              m_BasePlanePoints;
   VectorType                          m_BasePlaneNormal;
   PointType                           m_ApexPlanePoint;
+  std::vector<double>                 m_SliceIntensityScales;
   typename MaskType::Pointer          m_EndDiastolicMask;
   bool                                m_Computed{ false };
   bool                                m_Reorient{ true };

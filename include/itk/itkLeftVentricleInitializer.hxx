@@ -987,6 +987,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   const auto   edFrame = SequenceFrameExtractor<SequenceType>::Extract(m_Sequence, ed);
   std::vector<SliceMask> cavity(S);
   std::vector<double>    bloodValues, myocardiumValues;
+  std::vector<double>    sliceLevel(S, 0.0), sliceWeight(S, 0.0); // the bright class's level per slice with cavity
   for (const int step : { toBase, -toBase })
   {
     for (int k = (step == toBase ? seedSlice : seedSlice - toBase); k >= lvFirst && k <= lvLast; k += step)
@@ -1041,6 +1042,8 @@ LeftVentricleInitializer<TSequence>::Compute()
         }
       }
       const double blood = Median(coreValues), myocardium = Mode(ringValues);
+      sliceLevel[k] = bright ? blood : myocardium;
+      sliceWeight[k] = static_cast<double>(bright ? coreValues.size() : ringValues.size());
       {
         Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
         Eigen::Vector3d right = Eigen::Vector3d::Zero();
@@ -1082,6 +1085,59 @@ LeftVentricleInitializer<TSequence>::Compute()
   }
   m_BloodIntensity = Median(bloodValues);
   m_MyocardiumIntensity = Mode(myocardiumValues);
+  // Coil shading across the stack: each slice's own level, unless it is more than 10 % off the smooth trend of the
+  // others (ln(level) quadratic in the slice index, weighted by the pixels measured), as the partial-volume section
+  // at the apex, which then takes the trend's; beyond the slices with cavity the end values.
+  {
+    // Weighted least squares of ln(level) = c0 + c1 k + c2 k^2 (a straight line with fewer than 4 slices).
+    const auto fit = [&](const std::vector<bool> & use) {
+      Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d right = Eigen::Vector3d::Zero();
+      unsigned int    count = 0;
+      for (unsigned int k = 0; k < S; ++k)
+      {
+        if (use[k])
+        {
+          const Eigen::Vector3d basis(1.0, k, static_cast<double>(k) * k);
+          normal += sliceWeight[k] * basis * basis.transpose();
+          right += sliceWeight[k] * std::log(sliceLevel[k]) * basis;
+          ++count;
+        }
+      }
+      const int       terms = count >= 4 ? 3 : count >= 2 ? 2 : 1;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      c.head(terms) = normal.topLeftCorner(terms, terms).ldlt().solve(right.head(terms));
+      return c;
+    };
+    const auto        trend = [](const Eigen::Vector3d & c, double k) { return c[0] + c[1] * k + c[2] * k * k; };
+    std::vector<bool> use(S);
+    for (unsigned int k = 0; k < S; ++k)
+    {
+      use[k] = sliceLevel[k] > 0.0 && sliceWeight[k] > 0.0;
+    }
+    Eigen::Vector3d c = fit(use);
+    for (unsigned int k = 0; k < S; ++k)
+    {
+      use[k] = use[k] && std::abs(std::log(sliceLevel[k]) - trend(c, k)) <= std::log(1.1);
+    }
+    c = fit(use);
+    int first = -1, last = -1;
+    for (unsigned int k = 0; k < S; ++k)
+    {
+      if (sliceLevel[k] > 0.0)
+      {
+        first = first < 0 ? static_cast<int>(k) : first;
+        last = static_cast<int>(k);
+      }
+    }
+    const auto level = [&](int k) { return use[k] ? sliceLevel[k] : std::exp(trend(c, k)); };
+    m_SliceIntensityScales.assign(S, 1.0);
+    const double middle = std::exp(trend(c, 0.5 * (first + last)));
+    for (int k = 0; k < static_cast<int>(S) && first >= 0 && std::isfinite(middle) && middle > 0.0; ++k)
+    {
+      m_SliceIntensityScales[k] = level(std::min(last, std::max(first, k))) / middle;
+    }
+  }
 
   // Geometry: slice centroids and areas in physical space.
   const auto physical = [&](double x, double y, double k) {
@@ -1439,6 +1495,8 @@ LeftVentricleInitializer<TSequence>::AnalyseReoriented()
   m_BasePlanePoints = nested->m_BasePlanePoints;
   m_BasePlaneNormal = nested->m_BasePlaneNormal;
   m_ApexPlanePoint = nested->m_ApexPlanePoint;
+  // The nested slices are not the sequence's: no per-slice correction (a near-isotropic volume has no stack shading).
+  m_SliceIntensityScales.assign(m_Sequence->GetLargestPossibleRegion().GetSize(2), 1.0);
   // The cavity back on the sequence's grid (nearest voxel of the reoriented one).
   const MaskType * mask = nested->GetEndDiastolicMask();
   for (ImageRegionIteratorWithIndex<MaskType> it(m_EndDiastolicMask, m_EndDiastolicMask->GetLargestPossibleRegion());
@@ -1575,6 +1633,12 @@ LeftVentricleInitializer<TSequence>::PrintSelf(std::ostream & os, Indent indent)
   os << indent << "ED frame: " << m_EndDiastolicFrame << ", ES frame: " << m_EndSystolicFrame << std::endl;
   os << indent << "Slices: apical " << m_ApicalSlice << ", basal " << m_BasalSlice << std::endl;
   os << indent << "Planes: base normal " << m_BasePlaneNormal << ", apex bound at " << m_ApexPlanePoint << std::endl;
+  os << indent << "SliceIntensityScales:";
+  for (const double scale : m_SliceIntensityScales)
+  {
+    os << ' ' << scale;
+  }
+  os << std::endl;
   os << indent << "Centre: " << m_Centre << ", LongAxis: " << m_LongAxis << std::endl;
   os << indent << "Cavity: radius " << m_EndocardialRadius << " mm, long radius " << m_EndocardialLongRadius
      << " mm, base height " << m_BaseHeight << " mm, wall " << m_WallThickness << " mm" << std::endl;
