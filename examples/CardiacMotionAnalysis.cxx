@@ -302,21 +302,16 @@ main(int argc, char * argv[])
     {
       const std::string file = outputDirectory + "/summary.json";
       std::ofstream     json(file.c_str());
-      const auto        point = [](const itk::Point<double, 3> & p) {
-        std::ostringstream text;
-        text << std::setprecision(6) << "[" << p[0] << ", " << p[1] << ", " << p[2] << "]";
-        return text.str();
-      };
-      const auto vector = [](const itk::Vector<double, 3> & p) {
-        std::ostringstream text;
-        text << std::setprecision(6) << "[" << p[0] << ", " << p[1] << ", " << p[2] << "]";
-        return text.str();
-      };
-      const auto numbers = [](const std::vector<double> & values) {
+      // A JSON list of the values of a point, a vector or a std::vector.
+      const auto list = [](const auto & values) {
         std::ostringstream text;
         text << std::setprecision(6) << "[";
-        for (size_t k = 0; k < values.size(); ++k)
-          text << (k ? ", " : "") << values[k];
+        const char * separator = "";
+        for (const double value : values)
+        {
+          text << separator << value;
+          separator = ", ";
+        }
         text << "]";
         return text.str();
       };
@@ -361,11 +356,11 @@ main(int argc, char * argv[])
            << "    \"hold_apex\": {\"value\": " << (holdApex ? "true" : "false") << ", \"automatic\": false},\n"
            << "    \"slice_normalization\": {\"value\": " << (normalizeSlices ? "true" : "false")
            << ", \"automatic\": false},\n"
-           << "    \"slice_intensity_scales\": {\"value\": " << numbers(analyzer->GetSliceIntensityScales())
+           << "    \"slice_intensity_scales\": {\"value\": " << list(analyzer->GetSliceIntensityScales())
            << ", \"automatic\": true},\n"
            << "    \"start_frame\": {\"value\": " << init->GetEndDiastolicFrame() << ", \"automatic\": true},\n"
-           << "    \"lv_centre_mm\": {\"value\": " << point(init->GetCentre()) << ", \"automatic\": true},\n"
-           << "    \"long_axis\": {\"value\": " << vector(init->GetLongAxis()) << ", \"automatic\": true},\n"
+           << "    \"lv_centre_mm\": {\"value\": " << list(init->GetCentre()) << ", \"automatic\": true},\n"
+           << "    \"long_axis\": {\"value\": " << list(init->GetLongAxis()) << ", \"automatic\": true},\n"
            << "    \"endocardial_radius_mm\": {\"value\": " << init->GetEndocardialRadius()
            << ", \"automatic\": true},\n"
            << "    \"cavity_length_mm\": {\"value\": " << init->GetCavityLength() << ", \"automatic\": true},\n"

@@ -109,7 +109,7 @@ public:
   const std::vector<double> &
   GetSliceIntensityScales() const
   {
-    return m_SliceIntensityScales;
+    return m_Normalization->GetScales();
   }
 
   /** Optional: a model already fitted to the start frame (e.g. by hand or by DeformModel). Initialize() then
@@ -215,7 +215,6 @@ private:
   double                                  m_SearchExtent{ 10.0 };
   bool                                    m_HoldApex{ false };
   bool                                    m_NormalizeSliceIntensities{ true };
-  std::vector<double>                     m_SliceIntensityScales;
   ModelType::ConstPointer                 m_StartModel;
   int                                     m_StartFrame{ -1 };
   typename InitializerType::Pointer       m_Initializer;

@@ -20,6 +20,7 @@
 
 #include "itkCardiacMotionAnalyzer.h"
 
+#include "itkPrintHelper.h"
 #include "itkTetrahedralMeshTopology.h"
 
 #include <algorithm>
@@ -53,14 +54,13 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   m_Initializer->Compute();
   // The fit reads the sequence through the slice normalisation, streamed frame by frame like the sequence itself.
   const SequenceType * analysed = m_Sequence;
-  m_SliceIntensityScales.clear();
-  const auto & scales = m_Initializer->GetSliceIntensityScales();
+  const auto &         scales = m_Initializer->GetSliceIntensityScales();
+  m_Normalization->SetScales({});
   if (m_NormalizeSliceIntensities &&
       std::any_of(scales.begin(), scales.end(), [](double scale) { return scale != 1.0; }))
   {
-    m_SliceIntensityScales = scales;
     m_Normalization->SetInput(m_Sequence);
-    m_Normalization->SetScales(m_SliceIntensityScales);
+    m_Normalization->SetScales(scales);
     analysed = m_Normalization->GetOutput();
     // Measured again on the even slices: the levels the boundary criteria use are then every slice's.
     m_Initializer->SetSequence(analysed);
@@ -291,16 +291,12 @@ template <typename TSequence>
 void
 CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) const
 {
+  using namespace print_helper;
   Superclass::PrintSelf(os, indent);
   os << indent << "SearchExtent: " << m_SearchExtent << " mm" << std::endl;
   os << indent << "HoldApex: " << m_HoldApex << std::endl;
   os << indent << "NormalizeSliceIntensities: " << m_NormalizeSliceIntensities << std::endl;
-  os << indent << "SliceIntensityScales:";
-  for (const double scale : m_SliceIntensityScales)
-  {
-    os << ' ' << scale;
-  }
-  os << std::endl;
+  os << indent << "SliceIntensityScales: " << m_Normalization->GetScales() << std::endl;
   os << indent << "StartModel: " << (m_StartModel ? "given" : "generic, fitted to the start frame") << std::endl;
   os << indent << "StartFrame: " << m_StartFrame << std::endl;
   if (!m_Models.empty())

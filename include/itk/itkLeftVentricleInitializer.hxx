@@ -19,6 +19,7 @@
 #define itkLeftVentricleInitializer_hxx
 
 #include "itkLeftVentricleInitializer.h"
+#include "itkPrintHelper.h"
 
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkLinearInterpolateImageFunction.h"
@@ -1623,6 +1624,7 @@ template <typename TSequence>
 void
 LeftVentricleInitializer<TSequence>::PrintSelf(std::ostream & os, Indent indent) const
 {
+  using namespace print_helper;
   Superclass::PrintSelf(os, indent);
   os << indent << "Modality: " << m_Modality << std::endl;
   if (!m_Computed)
@@ -1633,12 +1635,7 @@ LeftVentricleInitializer<TSequence>::PrintSelf(std::ostream & os, Indent indent)
   os << indent << "ED frame: " << m_EndDiastolicFrame << ", ES frame: " << m_EndSystolicFrame << std::endl;
   os << indent << "Slices: apical " << m_ApicalSlice << ", basal " << m_BasalSlice << std::endl;
   os << indent << "Planes: base normal " << m_BasePlaneNormal << ", apex bound at " << m_ApexPlanePoint << std::endl;
-  os << indent << "SliceIntensityScales:";
-  for (const double scale : m_SliceIntensityScales)
-  {
-    os << ' ' << scale;
-  }
-  os << std::endl;
+  os << indent << "SliceIntensityScales: " << m_SliceIntensityScales << std::endl;
   os << indent << "Centre: " << m_Centre << ", LongAxis: " << m_LongAxis << std::endl;
   os << indent << "Cavity: radius " << m_EndocardialRadius << " mm, long radius " << m_EndocardialLongRadius
      << " mm, base height " << m_BaseHeight << " mm, wall " << m_WallThickness << " mm" << std::endl;

@@ -22,6 +22,7 @@
 
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
+#include "itkPrintHelper.h"
 
 #include <cmath>
 
@@ -77,12 +78,8 @@ SliceIntensityNormalizationImageFilter<TImage>::PrintSelf(std::ostream & os, Ind
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "SliceDimension: " << m_SliceDimension << std::endl;
-  os << indent << "Scales:";
-  for (const double s : m_Scales)
-  {
-    os << ' ' << s;
-  }
-  os << std::endl;
+  using namespace print_helper;
+  os << indent << "Scales: " << m_Scales << std::endl;
 }
 } // namespace itk
 
