@@ -42,6 +42,25 @@ struct Case
   double                        Scale; // heart size
 };
 
+// The phantom's sequence with the tests' noise (Rician SNR 20 for MR, Gaussian SNR 10 for SPECT) and, for MR,
+// the scan's field of view cropped to 128 x 128 pixels (166 mm around the heart), to keep the tests short.
+SequenceType::Pointer
+Render(SourceType * source, bool spect)
+{
+  source->SetNoise(spect ? SourceType::NoiseType::Gaussian : SourceType::NoiseType::Rician);
+  source->SetSignalToNoiseRatio(spect ? 10.0 : 20.0);
+  if (!spect)
+  {
+    itk::Size<3> size = source->GetSize();
+    size[0] = size[1] = 128;
+    source->SetSizeKeepingCentre(size);
+  }
+  source->Update();
+  SequenceType::Pointer sequence = source->GetOutput();
+  sequence->DisconnectPipeline();
+  return sequence;
+}
+
 // The truncated spheroid's centroid along its axis (phantom frame): z = integral z A(z) dz / V over [-rl, zb].
 double
 CavityCentroid(double rl, double zb)
@@ -79,27 +98,9 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
   centre[0] += c.Shift;
   centre[1] -= 0.5 * c.Shift;
   phantom->SetCenter(centre);
-  if (c.Preset == SourceType::GridPresetType::SPECT64)
-  {
-    source->SetNoise(SourceType::NoiseType::Gaussian);
-    source->SetSignalToNoiseRatio(10.0);
-  }
-  else
-  {
-    source->SetNoise(SourceType::NoiseType::Rician);
-    source->SetSignalToNoiseRatio(20.0);
-  }
   source->SetShadingAmplitude(0.3);
-  if (c.Preset != SourceType::GridPresetType::SPECT64)
-  {
-    itk::Size<3> size = source->GetSize();
-    size[0] = size[1] = 128; // 166 mm around the heart: the scan's field of view cropped, to keep the test short
-    source->SetSizeKeepingCentre(size);
-  }
-  source->Update();
-  SequenceType::Pointer sequence = source->GetOutput();
-  sequence->DisconnectPipeline();
-  auto initializer = InitializerType::New();
+  const auto sequence = Render(source, c.Preset == SourceType::GridPresetType::SPECT64);
+  auto       initializer = InitializerType::New();
   initializer->SetSequence(sequence);
   initializer->SetModality(c.Modality);
   initializer->Compute();
@@ -200,21 +201,13 @@ TEST(LeftVentricleInitializer, MeasuresTheShadingAcrossTheStack)
   // The phantom's long-axis shading, 1 + A (0.5 - u) at long-axis position u, is uniform over each slice of the
   // untilted heart: each LV slice's scale relative to the middle one's is the exact ratio of the shading at the
   // slices' centres on the axis (A = 0.3: the apex 1.35 times as bright as the base; Rician noise, SNR 20), the
-  // partial-volume apical section included (its own blood level reads 25 % dim: the trend across the stack is
-  // what is measured).
+  // partial-volume apical section included (its own blood level reads 25 % dim, so it takes the trend's).
   auto source = SourceType::New();
   source->SetGridPreset(SourceType::GridPresetType::BFFE256x256x18);
-  source->SetNoise(SourceType::NoiseType::Rician);
-  source->SetSignalToNoiseRatio(20.0);
   const double amplitude = 0.3;
   source->SetShadingAmplitude(amplitude);
-  itk::Size<3> size = source->GetSize();
-  size[0] = size[1] = 128;
-  source->SetSizeKeepingCentre(size);
-  source->Update();
-  SequenceType::Pointer sequence = source->GetOutput();
-  sequence->DisconnectPipeline();
-  auto initializer = InitializerType::New();
+  const auto sequence = Render(source, false);
+  auto       initializer = InitializerType::New();
   initializer->SetSequence(sequence);
   initializer->Compute();
   const auto & scales = initializer->GetSliceIntensityScales();

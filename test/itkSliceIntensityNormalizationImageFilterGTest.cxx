@@ -50,6 +50,23 @@ Sequence()
   return image;
 }
 
+// Exact: every voxel of image (the whole output, or one extracted frame) is the sequence's divided by its slice's
+// scale; the sequence's slices start at index 3.
+template <typename TImage>
+void
+ExpectDivided(const TImage * image, const SequenceType * sequence, const std::vector<double> & scales,
+              itk::IndexValueType frame)
+{
+  for (itk::ImageRegionConstIteratorWithIndex<TImage> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto &            i = it.GetIndex();
+    SequenceType::IndexType j{
+      { i[0], i[1], i[2], TImage::ImageDimension == 4 ? i[TImage::ImageDimension - 1] : frame }
+    };
+    EXPECT_EQ(it.Get(), static_cast<float>(sequence->GetPixel(j) / scales[i[2] - 3])) << i;
+  }
+}
+
 std::string
 UpdateError(FilterType * filter)
 {
@@ -74,14 +91,8 @@ TEST(SliceIntensityNormalizationImageFilter, DividesEachSliceByItsScale)
   filter->SetScales(scales);
   filter->Update();
   // Exact: the slice of index 3 + k is divided by scales[k], every voxel of every frame.
-  const auto * output = filter->GetOutput();
-  EXPECT_EQ(output->GetBufferedRegion(), sequence->GetLargestPossibleRegion());
-  for (itk::ImageRegionConstIteratorWithIndex<SequenceType> it(output, output->GetBufferedRegion()); !it.IsAtEnd();
-       ++it)
-  {
-    const auto & i = it.GetIndex();
-    EXPECT_EQ(it.Get(), static_cast<float>(sequence->GetPixel(i) / scales[i[2] - 3])) << i;
-  }
+  EXPECT_EQ(filter->GetOutput()->GetBufferedRegion(), sequence->GetLargestPossibleRegion());
+  ExpectDivided(filter->GetOutput(), sequence.GetPointer(), scales, 0);
 }
 
 TEST(SliceIntensityNormalizationImageFilter, StreamsOneFrameAtATime)
@@ -96,14 +107,7 @@ TEST(SliceIntensityNormalizationImageFilter, StreamsOneFrameAtATime)
   const auto frame = itk::SequenceFrameExtractor<SequenceType>::Extract(filter->GetOutput(), 2);
   EXPECT_EQ(filter->GetOutput()->GetBufferedRegion().GetSize(3), 1u);
   EXPECT_EQ(filter->GetOutput()->GetBufferedRegion().GetIndex(3), 2);
-  for (itk::ImageRegionConstIteratorWithIndex<itk::Image<float, 3>> it(frame, frame->GetBufferedRegion());
-       !it.IsAtEnd();
-       ++it)
-  {
-    const auto &            i = it.GetIndex();
-    SequenceType::IndexType j{ { i[0], i[1], i[2], 2 } };
-    EXPECT_EQ(it.Get(), static_cast<float>(sequence->GetPixel(j) / scales[i[2] - 3])) << i;
-  }
+  ExpectDivided(frame.GetPointer(), sequence.GetPointer(), scales, 2);
 }
 
 TEST(SliceIntensityNormalizationImageFilter, AnySliceDimension)
