@@ -72,8 +72,8 @@ Usage(const char * name)
     << "  --iterations N     step cap of each local fit (default 1000)\n"
     << "  --rest-shape-updates N  rest-shape updates of each local fit (default 2, see\n"
     << "                     TensorMassDeformableMeshFilter::NumberOfRestShapeUpdates)\n"
-    << "  --hold-apex        bound the cavity's apex at the apical edge of the most apical slice with cavity\n"
-    << "                     (CardiacMotionAnalyzer::HoldApex; off by default)\n"
+    << "  --no-hold-apex     let the cavity's apex pass the apical edge of the most apical slice with cavity\n"
+    << "                     (CardiacMotionAnalyzer::HoldApex; held by default)\n"
     << "  --no-slice-normalization  fit the slices as they are, without evening out their intensity levels\n"
     << "                     (CardiacMotionAnalyzer::NormalizeSliceIntensities; on by default)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
@@ -118,7 +118,7 @@ main(int argc, char * argv[])
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
-  bool        figures = true, holdApex = false, normalizeSlices = true;
+  bool        figures = true, holdApex = true, normalizeSlices = true;
   int         restUpdates = -1;
   for (int i = 1; i < argc; ++i)
   {
@@ -160,8 +160,8 @@ main(int argc, char * argv[])
       seed = dbm_example::ParseCount(option, value(), 0, 4000000000u);
     else if (option == "--no-figures")
       figures = false;
-    else if (option == "--hold-apex")
-      holdApex = true;
+    else if (option == "--no-hold-apex")
+      holdApex = false;
     else if (option == "--no-slice-normalization")
       normalizeSlices = false;
     else if (!option.empty() && option[0] == '-')

@@ -215,8 +215,7 @@ TEST(CardiacMotionAnalyzer, HoldApexBoundsBothStagesByTheInitializersApexPlane)
   auto analyzer = AnalyzerType::New();
   analyzer->SetSequence(sequence->GetOutput());
   analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::SPECT));
-  EXPECT_FALSE(analyzer->GetHoldApex());
-  analyzer->HoldApexOn();
+  EXPECT_TRUE(analyzer->GetHoldApex());
   analyzer->Initialize();
   auto *       tracker = analyzer->GetModifiableTracker();
   const auto * init = analyzer->GetModifiableInitializer();
@@ -325,10 +324,10 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
     const char * name;
     double       volume, ef, distance;
   };
-  // With the slices' intensities evened out (the default), SCD0000201's EF is within the 5 points; the
-  // first patient's cavity is 21 % small (2.7 mm to 3.3 mm from the contours at ED: its myocardial level is
-  // measured higher on the even slices) while its EF is within 1 point.
-  for (const Bound & bound : { Bound{ "SCD0000101", 0.25, 2.0, 3.5 }, Bound{ "SCD0000201", 0.15, 5.0, 3.0 } })
+  // With the slices' intensities evened out and the apex held (the defaults), SCD0000201's EF is within the
+  // issue's 5 points and its volumes within 10 %; the first patient's cavity is 21 % small (3.3 mm from the
+  // contours at ED: its myocardial level is measured higher on the even slices) while its EF is within 1 point.
+  for (const Bound & bound : { Bound{ "SCD0000101", 0.25, 2.0, 3.5 }, Bound{ "SCD0000201", 0.10, 5.0, 2.75 } })
   {
     const auto patient = dbm_sunnybrook::Load(bound.name);
     auto       analyzer = AnalyzerType::New();

@@ -90,11 +90,10 @@ public:
   itkGetConstMacro(SearchExtent, double);
   /** Bound the cavity's apex by the initialiser's apex plane (the apical edge of the most apical slice with
    * cavity; SymmetricAffineICPRegistration::SetApexPlane, TensorMassDeformableMeshFilter::SetApexPlane) in the
-   * start-frame registration and in every fit. Off by default: on Sunnybrook SCD0000201 (measured before the
-   * slice normalisation) it keeps the affine
-   * stage from stretching the apex a slice past the image (disc EDV 303 to 264 mL, experts 242) but the apical
-   * sections, which the fit then widens onto the epicardial fat, do not contract, and the EF falls from 18 to
-   * 14 % (experts 25.5). Set by Initialize(). */
+   * start-frame registration and in every fit (default on). Without it the apical vertices, which see no image
+   * beyond the last slice, follow the affine stage's stretch: on Sunnybrook SCD0000201 the apex went a slice past
+   * the image and the disc EDV and ESV were 258 and 201 mL (experts 242 and 180), 246 and 193 mL with it; the
+   * volumes of SCD0000101, whose apex stays inside, are the same either way. Set by Initialize(). */
   itkSetMacro(HoldApex, bool);
   itkGetConstMacro(HoldApex, bool);
   itkBooleanMacro(HoldApex);
@@ -213,7 +212,7 @@ private:
   typename SequenceType::ConstPointer     m_Sequence;
   ModalityType                            m_Modality{ ModalityType::BrightBloodMR };
   double                                  m_SearchExtent{ 10.0 };
-  bool                                    m_HoldApex{ false };
+  bool                                    m_HoldApex{ true };
   bool                                    m_NormalizeSliceIntensities{ true };
   ModelType::ConstPointer                 m_StartModel;
   int                                     m_StartFrame{ -1 };
