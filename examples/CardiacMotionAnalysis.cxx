@@ -73,7 +73,7 @@ Usage(const char * name)
     << "  --rest-shape-updates N  rest-shape updates of each local fit (default 2, see\n"
     << "                     TensorMassDeformableMeshFilter::NumberOfRestShapeUpdates)\n"
     << "  --no-hold-apex     let the cavity's apex pass the apical edge of the most apical slice with cavity\n"
-    << "                     (CardiacMotionAnalyzer::HoldApex; held by default)\n"
+    << "                     (CardiacMotionAnalyzer::HoldApex; held by default in MR, never in SPECT)\n"
     << "  --no-slice-normalization  fit the slices as they are, without evening out their intensity levels\n"
     << "                     (CardiacMotionAnalyzer::NormalizeSliceIntensities; on by default)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
@@ -353,7 +353,8 @@ main(int argc, char * argv[])
            << "    \"external_weight\": {\"value\": " << deform->GetExternalWeight()
            << ", \"automatic\": " << (weight > 0.0 ? "false" : "true") << "},\n"
            << "    \"iterations\": {\"value\": " << iterations << ", \"automatic\": false},\n"
-           << "    \"hold_apex\": {\"value\": " << (holdApex ? "true" : "false") << ", \"automatic\": false},\n"
+           << "    \"hold_apex\": {\"value\": " << (deform->GetHasApexPlane() ? "true" : "false")
+           << ", \"automatic\": false},\n"
            << "    \"slice_normalization\": {\"value\": " << (normalizeSlices ? "true" : "false")
            << ", \"automatic\": false},\n"
            << "    \"slice_intensity_scales\": {\"value\": " << list(analyzer->GetSliceIntensityScales())

@@ -168,8 +168,8 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 // Only bright-blood MR (the cine MR of the users) meets issue 15's targets today, and it is the case here.
 // Not in the list, measured with this test (see the README's limitations): black-blood MR with 10 mm slices
 // (its base plane, estimated from 10 mm slices, jumps by up to 4 mm between frames; the start fit's cavity is
-// 9 % small and a frame diverges with the base held), and SPECT with 20 % shading (EF 5 points low, myocardium
-// 25-43 % off; without shading the EF is within 0.4 point but volumes are 6-8 % low).
+// 9 % small and frame 1 diverges), and SPECT with 20 % shading (EF 5.0 points low, volumes 8-23 % large,
+// myocardium 43 % small; without shading the EF was within 0.4 point but volumes 6-8 % low).
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
   // Strain: issue 10 asks 0.03 per segment; measured Err 0.19, Ecc 0.042, Ell 0.080 (worst segments apical, where
@@ -210,11 +210,11 @@ TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
 
 TEST(CardiacMotionAnalyzer, HoldApexBoundsBothStagesByTheInitializersApexPlane)
 {
-  auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::SPECT);
+  auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BrightBlood);
   sequence->SetNumberOfFrames(5);
   auto analyzer = AnalyzerType::New();
   analyzer->SetSequence(sequence->GetOutput());
-  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::SPECT));
+  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::BrightBlood));
   EXPECT_TRUE(analyzer->GetHoldApex());
   analyzer->Initialize();
   auto *       tracker = analyzer->GetModifiableTracker();
@@ -225,6 +225,15 @@ TEST(CardiacMotionAnalyzer, HoldApexBoundsBothStagesByTheInitializersApexPlane)
   EXPECT_LT((tracker->GetModifiableDeformableFilter()->GetApexPlaneNormal() - init->GetBasePlaneNormal()).GetNorm(),
             1e-12);
   analyzer->HoldApexOff();
+  analyzer->Initialize();
+  EXPECT_FALSE(tracker->GetModifiableRegistration()->GetHasApexPlane());
+  EXPECT_FALSE(tracker->GetModifiableDeformableFilter()->GetHasApexPlane());
+  // SPECT does not show the cavity's tip: no bound even when asked for.
+  auto spect = dbm_tracking::Sequence(dbm_registration::Modality::SPECT);
+  spect->SetNumberOfFrames(5);
+  analyzer->SetSequence(spect->GetOutput());
+  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::SPECT));
+  analyzer->HoldApexOn();
   analyzer->Initialize();
   EXPECT_FALSE(tracker->GetModifiableRegistration()->GetHasApexPlane());
   EXPECT_FALSE(tracker->GetModifiableDeformableFilter()->GetHasApexPlane());

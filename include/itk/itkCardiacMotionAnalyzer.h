@@ -93,7 +93,9 @@ public:
    * start-frame registration and in every fit (default on). Without it the apical vertices, which see no image
    * beyond the last slice, follow the affine stage's stretch: on Sunnybrook SCD0000201 the apex went a slice past
    * the image and the disc EDV and ESV were 258 and 201 mL (experts 242 and 180), 246 and 193 mL with it; the
-   * volumes of SCD0000101, whose apex stays inside, are the same either way. Set by Initialize(). */
+   * volumes of SCD0000101, whose apex stays inside, are the same either way. MR only: in SPECT the blurred apical
+   * wall hides the cavity's tip, the plane lies short of it, and the apex held there is compressed until the fit
+   * diverges (the SPECT phantom, frame 1); the bound is then not set. Set by Initialize(). */
   itkSetMacro(HoldApex, bool);
   itkGetConstMacro(HoldApex, bool);
   itkBooleanMacro(HoldApex);

@@ -112,9 +112,10 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   deform->SetMaximumNumberOfIterations(1000);
   deform->SetConvergenceTolerance(1e-3);
   deform->SetNumberOfRestShapeUpdates(2);
-  if (m_HoldApex)
+  if (m_HoldApex && m_Modality != ModalityType::SPECT)
   {
     // The cavity ends within the most apical slice that shows it: across thick slices little else holds the apex.
+    // Not in SPECT, whose blurred apical wall hides the cavity's tip: the plane lies short of it.
     registration->SetApexPlane(m_Initializer->GetApexPlanePoint(), m_Initializer->GetBasePlaneNormal());
     deform->SetApexPlane(m_Initializer->GetApexPlanePoint(), m_Initializer->GetBasePlaneNormal());
   }
