@@ -95,6 +95,9 @@ struct PhantomCase
   double                     Volume;           // relative, every frame
   double                     Distance;         // mean surface distance, voxels
   double                     Strain[3];        // worst ES segment mean error: Err, Ecc, Ell
+  double                     Myocardium;       // relative, every frame
+  double                     Closure;          // cycle-closure error, voxels
+  bool                       SubSteps;         // whether a frame's base must be brought to its plane in sub-steps
 };
 
 class CardiacMotionAnalyzerOnThePhantom : public ::testing::TestWithParam<PhantomCase>
@@ -135,11 +138,13 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
     EXPECT_LT(std::abs(error), c.Volume) << "frame " << t;
     EXPECT_LT(distance, c.Distance * spacing) << "frame " << t;
   }
-  // Drift round the loop stays within two voxels.
-  EXPECT_LT(analyzer->GetModifiableTracker()->GetCycleClosureError(), 2.0 * spacing);
-  // The myocardium is incompressible in the phantom: its volume stays within 5 % through the cycle.
+  // Drift round the loop.
+  EXPECT_LT(analyzer->GetModifiableTracker()->GetCycleClosureError(), c.Closure * spacing);
+  // The myocardium is incompressible in the phantom: its volume stays constant through the cycle.
   for (unsigned int t = 0; t < N; ++t)
-    EXPECT_NEAR(analyzer->GetMyocardiumVolumes()[t] / phantom->GetMyocardiumVolume(), 1.0, 0.05) << "frame " << t;
+    EXPECT_NEAR(analyzer->GetMyocardiumVolumes()[t] / phantom->GetMyocardiumVolume(), 1.0, c.Myocardium)
+      << "frame " << t;
+  EXPECT_EQ(!analyzer->GetModifiableTracker()->GetFramesFittedInSubSteps().empty(), c.SubSteps);
   // End-systolic strain per AHA segment against the exact strain.
   const unsigned int es = s.Closed.EndSystolicFrame;
   const auto         exactStrain =
@@ -165,19 +170,22 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
     EXPECT_LT(worst[k], c.Strain[k]) << "component " << k << " (Err, Ecc, Ell)";
 }
 
-// Only bright-blood MR (the cine MR of the users) meets issue 15's targets today, and it is the case here.
-// Not in the list, measured with this test (see the README's limitations): black-blood MR with 10 mm slices
-// (its base plane, estimated from 10 mm slices, jumps by up to 4 mm between frames; the start fit's cavity is
-// 9 % small and frame 1 diverges), and SPECT with 20 % shading (EF 5.0 points low, volumes 8-23 % large,
-// myocardium 43 % small; without shading the EF was within 0.4 point but volumes 6-8 % low).
+// Only bright-blood MR (the cine MR of the users) meets issue 15's targets today. Black-blood MR with 10 mm
+// slices and 5 frames is here with what it reaches: its base plane, estimated from the slices, moves by a whole
+// slice from frame 0 to frame 1, and held there at once the fit diverged; the tracker brings it there in
+// sub-steps (EF 5.6 points low, volumes within 7.2 %, 1.8 mm, myocardium 7.5 % small). Not in the list (see the
+// README's limitations): SPECT with 20 % shading (EF 5.0 points low, volumes 8-23 % large, myocardium 43 %
+// small; without shading the EF was within 0.4 point but volumes 6-8 % low).
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
-  // Strain: issue 10 asks 0.03 per segment; measured Err 0.19, Ecc 0.042, Ell 0.080 (worst segments apical, where
-  // only normal image forces act on a thin wall): bounds just above.
-  ::testing::Values(PhantomCase{ dbm_registration::Modality::BrightBlood, 1.0, 0.02, 0.5, { 0.25, 0.06, 0.12 } }),
+  // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.18, Ecc 0.044, Ell 0.082 (worst segments apical,
+  // where only normal image forces act on a thin wall), on black-blood 0.21, 0.085, 0.12: bounds just above.
+  ::testing::Values(
+    PhantomCase{ dbm_registration::Modality::BrightBlood, 1.0, 0.02, 0.5, { 0.25, 0.06, 0.12 }, 0.05, 2.0, false },
+    PhantomCase{ dbm_registration::Modality::BlackBlood, 6.5, 0.08, 1.6, { 0.25, 0.10, 0.14 }, 0.09, 2.5, true }),
   [](const ::testing::TestParamInfo<PhantomCase> & testCase) {
     return testCase.param.Modality == dbm_registration::Modality::BrightBlood ? std::string("bFFE")
-                                                                              : std::string("other");
+                                                                              : std::string("blackblood");
   });
 
 TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)

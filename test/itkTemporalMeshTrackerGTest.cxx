@@ -178,6 +178,16 @@ TEST(TemporalMeshTracker, EventsAbortAndErrorsNameTheFrame)
   std::string text = dbm_test::ExceptionText([&] { tracker->Update(); });
   EXPECT_NE(text.find("frame 3, local fit"), std::string::npos) << text;
   EXPECT_NE(text.find("exceeds the stable step"), std::string::npos) << text;
+  // With base planes the fit is tried again in sub-steps of the base; when they fail too, the first reason.
+  std::vector<TrackerType::Plane> planes(8);
+  for (auto & plane : planes)
+    plane.Normal[2] = 1.0;
+  tracker->SetBasePlanes(planes);
+  text = dbm_test::ExceptionText([&] { tracker->Update(); });
+  EXPECT_NE(text.find("frame 3, local fit"), std::string::npos) << text;
+  EXPECT_NE(text.find("exceeds the stable step"), std::string::npos) << text;
+  EXPECT_TRUE(tracker->GetFramesFittedInSubSteps().empty());
+  tracker->SetBasePlanes({});
   tracker->GetModifiableDeformableFilter()->SetTimeStep(0.0);
   tracker->SetStartFrame(8);
   text = dbm_test::ExceptionText([&] { tracker->Update(); });

@@ -143,6 +143,12 @@ CardiacMotionAnalyzer<TSequence>::Track()
     text << "frame " << t << ": a fit stopped at its iteration cap";
     m_Warnings.push_back(text.str());
   }
+  for (const unsigned int t : m_Tracker->GetFramesFittedInSubSteps())
+  {
+    std::ostringstream text;
+    text << "frame " << t << ": the fit held the base in sub-steps (its plane moved too far from the last frame's)";
+    m_Warnings.push_back(text.str());
+  }
   for (const unsigned int t : m_Tracker->GetFramesNotBlended())
   {
     std::ostringstream text;

@@ -86,9 +86,12 @@ extern DeformableBiomechanicalModels_EXPORT std::ostream &
  * and MyocardialStrainFilter.
  *
  * Observers get an IterationEvent after each frame (GetCurrentFrame, GetCurrentPass) and ProgressEvents; an
- * abort request is honoured between frames (ProcessAborted). A frame whose fit fails (divergence, too few
- * matches) is an itk::ExceptionObject that names the frame and carries the stage's message (with the step);
- * no partial result is returned. GetIterationsPerFrame and GetFramesAtIterationCap report convergence.
+ * abort request is honoured between frames (ProcessAborted). A local fit that fails with the base held on the
+ * frame's plane at once is tried again with the base brought there in 2, then 4 sub-steps (a plane estimated from
+ * thick slices can move by a whole slice between frames; GetFramesFittedInSubSteps); a frame whose fit still
+ * fails (divergence, too few matches) is an itk::ExceptionObject that names the frame and carries the stage's
+ * message (with the step); no partial result is returned. GetIterationsPerFrame and GetFramesAtIterationCap report
+ * convergence.
  *
  * \ingroup DeformableBiomechanicalModels
  */
@@ -198,6 +201,13 @@ public:
   {
     return m_FramesNotBlended;
   }
+  /** Frames whose local fit failed with the base held on the frame's plane at once and succeeded with the base
+   * brought there in sub-steps (2 or 4 fits, each from the last), in the order met. */
+  const std::vector<unsigned int> &
+  GetFramesFittedInSubSteps() const
+  {
+    return m_FramesFittedInSubSteps;
+  }
   unsigned int
   GetNumberOfFrames() const;
 
@@ -247,6 +257,7 @@ private:
   std::vector<unsigned int>              m_IterationsPerFrame;
   std::vector<unsigned int>              m_FramesAtIterationCap;
   std::vector<unsigned int>              m_FramesNotBlended;
+  std::vector<unsigned int>              m_FramesFittedInSubSteps;
 };
 } // namespace itk
 

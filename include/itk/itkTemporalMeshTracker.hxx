@@ -178,13 +178,33 @@ auto
 TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * frame, const PositionsType & rest,
                                    unsigned int t) -> ModelPointer
 {
-  m_DeformableFilter->SetInput(model);
   m_DeformableFilter->SetImage(frame);
   m_DeformableFilter->SetRestPositions(rest);
-  this->HoldBase(t);
+  // One fit to `plane` (none: the frame's own, if any) from `from`; the fit's output, copied.
+  const auto fitOnce = [&](const ModelType * from, const Plane * plane) {
+    m_DeformableFilter->SetInput(from);
+    if (plane)
+    {
+      m_DeformableFilter->SetBasePlane(plane->Point, plane->Normal);
+    }
+    else
+    {
+      this->HoldBase(t);
+    }
+    m_DeformableFilter->Update();
+    m_IterationsPerFrame[t] += m_DeformableFilter->GetNumberOfIterations();
+    if (m_DeformableFilter->GetReachedIterationLimit() &&
+        (m_FramesAtIterationCap.empty() || m_FramesAtIterationCap.back() != t))
+    {
+      m_FramesAtIterationCap.push_back(t);
+    }
+    auto result = ModelType::New();
+    result->DeepCopy(m_DeformableFilter->GetOutput());
+    return result;
+  };
   try
   {
-    m_DeformableFilter->Update();
+    return fitOnce(model, nullptr);
   }
   catch (const ProcessAborted &)
   {
@@ -192,16 +212,50 @@ TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * fr
   }
   catch (const ExceptionObject & e)
   {
-    itkExceptionMacro("frame " << t << ", local fit: " << e.GetDescription());
+    // A base plane estimated from thick slices can move by a whole slice between frames; held there at once, the
+    // basal tetrahedra are crushed. Retry with the base brought to the frame's plane in 2, then 4 sub-steps
+    // (from the plane through the model's basal rim), each fit starting from the last; the rest shape stays.
+    const std::string failure = e.GetDescription();
+    if (!m_BasePlanes.empty())
+    {
+      const Plane & target = m_BasePlanes[t];
+      double        height = 0.0; // of the model's rim above the frame's plane
+      unsigned int  count = 0;
+      for (IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+      {
+        if (model->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base))
+        {
+          height += (model->GetPoint(v) - target.Point) * target.Normal;
+          ++count;
+        }
+      }
+      height = count > 0 ? height / count : 0.0;
+      for (const unsigned int parts : { 2u, 4u })
+      {
+        try
+        {
+          ModelPointer      last;
+          const ModelType * current = model;
+          for (unsigned int m = 1; m <= parts; ++m)
+          {
+            Plane step = target;
+            step.Point = target.Point + target.Normal * (height * (parts - m) / parts);
+            last = fitOnce(current, &step);
+            current = last;
+          }
+          m_FramesFittedInSubSteps.push_back(t);
+          return last;
+        }
+        catch (const ProcessAborted &)
+        {
+          throw;
+        }
+        catch (const ExceptionObject &)
+        {}
+      }
+    }
+    itkExceptionMacro("frame " << t << ", local fit: " << failure);
   }
-  m_IterationsPerFrame[t] += m_DeformableFilter->GetNumberOfIterations();
-  if (m_DeformableFilter->GetReachedIterationLimit())
-  {
-    m_FramesAtIterationCap.push_back(t);
-  }
-  auto result = ModelType::New();
-  result->DeepCopy(m_DeformableFilter->GetOutput());
-  return result;
 }
 
 template <typename TImage4D>
@@ -255,6 +309,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   m_IterationsPerFrame.assign(N, 0);
   m_FramesAtIterationCap.clear();
   m_FramesNotBlended.clear();
+  m_FramesFittedInSubSteps.clear();
   m_CycleClosureError = 0.0;
 
   // Work units for progress: the start fit, N - 1 forward frames, and the backward pass (or its first frame).
