@@ -105,6 +105,12 @@ warnings in-tree "$work/in-tree-build.log"
 run_tests in-tree "$itk_build" -R "$(suites_regex "$itk_build/bin/DeformableBiomechanicalModelsGTestDriver")" || status=1
 
 # 3. ITK installed with the module: a consumer of the installed ITK includes the module's headers as ITK's.
+# Testing off again first: with it on, the test kernel enables IO modules (ITKIOXML, ...) that step 2 did not
+# build, and installing them fails; off, ITK's libraries and the module are what is built and installed.
+cmake -S "$itk_src" -B "$itk_build" "${itk_args[@]}" -DBUILD_TESTING=OFF -DModule_DeformableBiomechanicalModels=ON \
+  >"$work/itk-install-configure.log" 2>&1 || fail "configuring ITK with the module to install" "$work/itk-install-configure.log"
+cmake --build "$itk_build" -j"$jobs" >"$work/itk-install-build.log" 2>&1 ||
+  fail "building ITK with the module to install" "$work/itk-install-build.log"
 rm -rf "$work/itk-install"
 cmake --install "$itk_build" >"$work/itk-install.log" 2>&1 ||
   fail "installing ITK" "$work/itk-install.log"
