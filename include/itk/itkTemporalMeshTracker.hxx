@@ -180,82 +180,72 @@ TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * fr
 {
   m_DeformableFilter->SetImage(frame);
   m_DeformableFilter->SetRestPositions(rest);
-  // One fit to `plane` (none: the frame's own, if any) from `from`; the fit's output, copied.
-  const auto fitOnce = [&](const ModelType * from, const Plane * plane) {
-    m_DeformableFilter->SetInput(from);
-    if (plane)
-    {
-      m_DeformableFilter->SetBasePlane(plane->Point, plane->Normal);
-    }
-    else
-    {
-      this->HoldBase(t);
-    }
-    m_DeformableFilter->Update();
-    m_IterationsPerFrame[t] += m_DeformableFilter->GetNumberOfIterations();
-    if (m_DeformableFilter->GetReachedIterationLimit() &&
-        (m_FramesAtIterationCap.empty() || m_FramesAtIterationCap.back() != t))
-    {
-      m_FramesAtIterationCap.push_back(t);
-    }
-    auto result = ModelType::New();
-    result->DeepCopy(m_DeformableFilter->GetOutput());
-    return result;
-  };
-  try
+  // A base plane estimated from thick slices can move by a whole slice between frames; held there at once, the
+  // basal tetrahedra are crushed. So a fit that fails with base planes is tried again with the base brought to the
+  // frame's plane in 2, then 4 sub-steps from the plane through the model's basal rim, each fit from the last (the
+  // rest shape stays); one part is the plain fit.
+  const bool   planes = !m_BasePlanes.empty();
+  double       height = 0.0; // of the model's rim above the frame's plane
+  unsigned int count = 0;
+  for (IdentifierType v = 0; planes && v < model->GetNumberOfPoints(); ++v)
   {
-    return fitOnce(model, nullptr);
+    if (model->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base))
+    {
+      height += (model->GetPoint(v) - m_BasePlanes[t].Point) * m_BasePlanes[t].Normal;
+      ++count;
+    }
   }
-  catch (const ProcessAborted &)
+  height = count > 0 ? height / count : 0.0;
+  std::string failure;
+  for (const unsigned int parts : { 1u, 2u, 4u })
   {
-    throw;
-  }
-  catch (const ExceptionObject & e)
-  {
-    // A base plane estimated from thick slices can move by a whole slice between frames; held there at once, the
-    // basal tetrahedra are crushed. Retry with the base brought to the frame's plane in 2, then 4 sub-steps
-    // (from the plane through the model's basal rim), each fit starting from the last; the rest shape stays.
-    const std::string failure = e.GetDescription();
-    if (!m_BasePlanes.empty())
+    try
     {
-      const Plane & target = m_BasePlanes[t];
-      double        height = 0.0; // of the model's rim above the frame's plane
-      unsigned int  count = 0;
-      for (IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+      ModelPointer      last;
+      const ModelType * current = model;
+      for (unsigned int m = 1; m <= parts; ++m)
       {
-        if (model->GetSurfaceTag(v) & static_cast<int>(SurfaceTagFlag::Base))
+        if (planes)
         {
-          height += (model->GetPoint(v) - target.Point) * target.Normal;
-          ++count;
+          const Plane & target = m_BasePlanes[t];
+          m_DeformableFilter->SetBasePlane(target.Point + target.Normal * (height * (parts - m) / parts),
+                                           target.Normal);
         }
+        m_DeformableFilter->SetInput(current);
+        m_DeformableFilter->Update();
+        m_IterationsPerFrame[t] += m_DeformableFilter->GetNumberOfIterations();
+        if (m_DeformableFilter->GetReachedIterationLimit() &&
+            (m_FramesAtIterationCap.empty() || m_FramesAtIterationCap.back() != t))
+        {
+          m_FramesAtIterationCap.push_back(t);
+        }
+        last = ModelType::New();
+        last->DeepCopy(m_DeformableFilter->GetOutput());
+        current = last;
       }
-      height = count > 0 ? height / count : 0.0;
-      for (const unsigned int parts : { 2u, 4u })
+      if (parts > 1)
       {
-        try
-        {
-          ModelPointer      last;
-          const ModelType * current = model;
-          for (unsigned int m = 1; m <= parts; ++m)
-          {
-            Plane step = target;
-            step.Point = target.Point + target.Normal * (height * (parts - m) / parts);
-            last = fitOnce(current, &step);
-            current = last;
-          }
-          m_FramesFittedInSubSteps.push_back(t);
-          return last;
-        }
-        catch (const ProcessAborted &)
-        {
-          throw;
-        }
-        catch (const ExceptionObject &)
-        {}
+        m_FramesFittedInSubSteps.push_back(t);
+      }
+      return last;
+    }
+    catch (const ProcessAborted &)
+    {
+      throw;
+    }
+    catch (const ExceptionObject & e)
+    {
+      if (failure.empty())
+      {
+        failure = e.GetDescription();
+      }
+      if (!planes)
+      {
+        break;
       }
     }
-    itkExceptionMacro("frame " << t << ", local fit: " << failure);
   }
+  itkExceptionMacro("frame " << t << ", local fit: " << failure);
 }
 
 template <typename TImage4D>
