@@ -45,27 +45,39 @@ enum class Modality : int
   SPECT
 };
 
+// The tests' scanner, on a phantom source whose grid is set: Gaussian noise at SNR 10 for SPECT; for MR Rician
+// noise at SNR 20 and the field of view cropped to 128 x 128 pixels around the heart (166 mm), to keep tests short.
+template <typename TSource>
+void
+AsScanned(TSource * source, bool spect)
+{
+  source->SetNoise(spect ? TSource::NoiseType::Gaussian : TSource::NoiseType::Rician);
+  source->SetSignalToNoiseRatio(spect ? 10.0 : 20.0);
+  if (!spect)
+  {
+    itk::Size<3> size = source->GetSize();
+    size[0] = size[1] = 128;
+    source->SetSizeKeepingCentre(size);
+  }
+}
+
+// The preset grid of a modality (the paper's sequences).
+inline itk::CardiacPhantomImageSourceEnums::GridPreset
+Preset(Modality modality)
+{
+  using Grid = itk::CardiacPhantomImageSourceEnums::GridPreset;
+  return modality == Modality::SPECT         ? Grid::SPECT64
+         : modality == Modality::BrightBlood ? Grid::BFFE256x256x18
+                                             : Grid::BlackBlood256x256x9;
+}
+
 // The phantom as the scanner would give it: the paper's grids (cropped around the heart), with noise.
 inline SourceType::Pointer
 Frame(Modality modality)
 {
   auto source = SourceType::New();
-  if (modality == Modality::SPECT)
-  {
-    source->SetGridPreset(SourceType::GridPresetType::SPECT64);
-    source->SetNoise(SourceType::NoiseType::Gaussian);
-    source->SetSignalToNoiseRatio(10.0);
-  }
-  else
-  {
-    source->SetGridPreset(modality == Modality::BrightBlood ? SourceType::GridPresetType::BFFE256x256x18
-                                                            : SourceType::GridPresetType::BlackBlood256x256x9);
-    itk::Size<3> size = source->GetSize();
-    size[0] = size[1] = 128;
-    source->SetSizeKeepingCentre(size);
-    source->SetNoise(SourceType::NoiseType::Rician);
-    source->SetSignalToNoiseRatio(20.0);
-  }
+  source->SetGridPreset(Preset(modality));
+  AsScanned(source.GetPointer(), modality == Modality::SPECT);
   source->SetShadingAmplitude(0.2);
   source->Update();
   return source;

@@ -37,22 +37,8 @@ inline SequenceSourceType::Pointer
 Sequence(Modality modality)
 {
   auto source = SequenceSourceType::New();
-  if (modality == Modality::SPECT)
-  {
-    source->SetGridPreset(SequenceSourceType::GridPresetType::SPECT64);
-    source->SetNoise(SequenceSourceType::NoiseType::Gaussian);
-    source->SetSignalToNoiseRatio(10.0);
-  }
-  else
-  {
-    source->SetGridPreset(modality == Modality::BrightBlood ? SequenceSourceType::GridPresetType::BFFE256x256x18
-                                                            : SequenceSourceType::GridPresetType::BlackBlood256x256x9);
-    itk::Size<3> size = source->GetSize();
-    size[0] = size[1] = 128;
-    source->SetSizeKeepingCentre(size);
-    source->SetNoise(SequenceSourceType::NoiseType::Rician);
-    source->SetSignalToNoiseRatio(20.0);
-  }
+  source->SetGridPreset(Preset(modality));
+  AsScanned(source.GetPointer(), modality == Modality::SPECT);
   source->SetShadingAmplitude(0.2);
   return source;
 }

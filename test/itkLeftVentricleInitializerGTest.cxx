@@ -15,6 +15,7 @@
  *  limitations under the License.
  *
  *=========================================================================*/
+#include "dbmRegistrationHelpers.h"
 #include "dbmSunnybrook.h"
 #include "dbmTestHelpers.h"
 #include "itkCardiacPhantomImageSource.h"
@@ -42,19 +43,11 @@ struct Case
   double                        Scale; // heart size
 };
 
-// The phantom's sequence with the tests' noise (Rician SNR 20 for MR, Gaussian SNR 10 for SPECT) and, for MR,
-// the scan's field of view cropped to 128 x 128 pixels (166 mm around the heart), to keep the tests short.
+// The phantom's sequence as the tests' scanner gives it (dbm_registration::AsScanned).
 SequenceType::Pointer
 Render(SourceType * source, bool spect)
 {
-  source->SetNoise(spect ? SourceType::NoiseType::Gaussian : SourceType::NoiseType::Rician);
-  source->SetSignalToNoiseRatio(spect ? 10.0 : 20.0);
-  if (!spect)
-  {
-    itk::Size<3> size = source->GetSize();
-    size[0] = size[1] = 128;
-    source->SetSizeKeepingCentre(size);
-  }
+  dbm_registration::AsScanned(source, spect);
   source->Update();
   SequenceType::Pointer sequence = source->GetOutput();
   sequence->DisconnectPipeline();
