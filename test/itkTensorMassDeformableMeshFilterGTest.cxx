@@ -127,6 +127,51 @@ TEST(TensorMassDeformableMeshFilter, ExplicitSchemeConvergesToTheStaticSolution)
             << preconditioned->GetNumberOfIterations() << ", plain " << plain->GetNumberOfIterations() << std::endl;
 }
 
+TEST(TensorMassDeformableMeshFilter, QuenchAndWindowStopNearTheStaticSolutionAtAPracticalTolerance)
+{
+  // At the tolerance the fits use, a heavy damping stops while the smooth modes still crawl; a light damping with the
+  // quench settles them. Both against the static solution (conjugate gradient), the independent reference.
+  const auto   l = Load(0.002);
+  auto         exact = Deform(l, FilterType::SolverModeType::Static, true, 1.0, 1.0);
+  double       scale = 0.0;
+  const auto & d = exact->GetOutput()->GetPointArray("Displacement");
+  for (const double x : d.Values)
+    scale = std::max(scale, std::abs(x));
+  const auto run = [&](double damping, bool quench, unsigned int window) {
+    auto filter = FilterType::New();
+    filter->SetInput(l.source->GetOutput());
+    filter->SetFixedVertices(l.base);
+    filter->SetExternalForces(l.pressure);
+    filter->SetDamping(damping);
+    filter->SetVelocityQuench(quench);
+    filter->SetConvergenceWindow(window);
+    filter->SetMaximumNumberOfIterations(100000);
+    filter->SetConvergenceTolerance(1e-4 * scale);
+    filter->Update();
+    EXPECT_FALSE(filter->GetReachedIterationLimit());
+    std::cout << "damping " << damping << (quench ? ", quench" : "") << ", window " << window << ": "
+              << filter->GetNumberOfIterations() << " steps, " << filter->GetNumberOfQuenches() << " quenched, error "
+              << MaxDifference(exact->GetOutput(), filter->GetOutput()) / scale << " of the largest displacement"
+              << std::endl;
+    return std::make_pair(MaxDifference(exact->GetOutput(), filter->GetOutput()), filter->GetNumberOfQuenches());
+  };
+  const auto heavy = run(1.0, false, 1);
+  const auto quenched = run(0.1, true, 1);
+  const auto windowed = run(0.1, true, 10);
+  EXPECT_EQ(heavy.second, 0u);
+  EXPECT_GT(quenched.second, 0u);
+  EXPECT_LT(quenched.first, 0.01 * scale);
+  EXPECT_LT(windowed.first, 0.01 * scale);
+  EXPECT_GT(heavy.first, 3.0 * quenched.first);
+  // The window is a number of steps.
+  auto filter = FilterType::New();
+  filter->SetInput(l.source->GetOutput());
+  filter->SetExternalForces(l.pressure);
+  filter->SetConvergenceWindow(0);
+  const std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("convergence window 0"), std::string::npos) << text;
+}
+
 TEST(TensorMassDeformableMeshFilter, StaticSolutionEqualsAnIndependentFiniteElementSolve)
 {
   // The reference is built without the module's stiffness or solver: linear tetrahedra, K_e = V B^T D B with the

@@ -106,7 +106,13 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   // (on the 4.5 mm SPECT phantom 0.2 gives an EF 1.8 points high, 0.067 within 0.4).
   const double inPlane = std::min(m_Sequence->GetSpacing()[0], m_Sequence->GetSpacing()[1]);
   deform->SetExternalWeight(0.2 * std::min(1.0, 1.5 / inPlane));
-  deform->SetDamping(1.0);
+  // A light damping with the quench settles the wall's sliding along itself, which the image forces (normal to
+  // the walls) do not hold and a heavy damping (1) left short: on the phantom the mid-ventricle lagged 2-3 mm
+  // behind the base's descent and the basal segments' end-systolic Err came out up to 0.18 high, 0.07 with it.
+  // The window lets a shape whose noisy matches flip converge.
+  deform->SetDamping(0.1);
+  deform->VelocityQuenchOn();
+  deform->SetConvergenceWindow(10);
   // Two rest-shape updates close what elasticity holds back from the previous frame (the systolic lag: on the
   // phantom the end-systolic volume is 2.9 % too large without them, 0.5 % with); the cap leaves room for them.
   deform->SetMaximumNumberOfIterations(1000);

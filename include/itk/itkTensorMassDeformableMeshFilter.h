@@ -75,9 +75,11 @@ operator<<(std::ostream & out, const TensorMassDeformableMeshFilterEnums::Solver
  * model's FibreDirection per tetrahedron, and per RegionLabel a scale of the internal and external energies.
  * Fixed vertices (SetFixedVertices) keep their rest position.
  *
- * Stops when the mean vertex motion in a step falls below ConvergenceTolerance (mm), and the largest below
+ * Stops when the mean vertex motion per step, measured as net motion over ConvergenceWindow steps (default 1),
+ * falls below ConvergenceTolerance (mm), not within 3 steps of a start from rest, and the largest below
  * MaximumMotionTolerance if set (a few vertices whose match flips between two edges keep moving, so the mean
- * is the robust criterion), or after MaximumNumberOfIterations; IterationEvent after every step, and the loop
+ * is the robust criterion), or after MaximumNumberOfIterations; VelocityQuench (off by default) restarts from
+ * rest a step that moves against the net force; IterationEvent after every step, and the loop
  * honours AbortGenerateData. The stable step is 2 / sqrt(lambda_max) of the preconditioned (or mass-scaled)
  * stiffness plus the bound of the external springs; TimeStep 0 (default) takes half of it. It never returns an
  * inverted or non-finite model: the vertices of a tetrahedron that a step would shrink below a tenth of its rest
@@ -224,6 +226,17 @@ public:
   itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
   itkSetMacro(ConvergenceTolerance, double);
   itkGetConstMacro(ConvergenceTolerance, double);
+  /** Steps over which the mean motion per step is measured for convergence, as net motion (default 1: each
+   * step's own motion). Over several steps, vertices that flip between two matches cancel out, so a settled
+   * shape in a noisy image converges instead of running to the cap. At least 1. */
+  itkSetMacro(ConvergenceWindow, unsigned int);
+  itkGetConstMacro(ConvergenceWindow, unsigned int);
+  /** Beyond the paper: restart from rest any step whose velocity opposes the net force (the quench of FIRE,
+   * Bitzek et al. 2006; default off). With a light Damping it settles the slow, smooth modes, such as the wall
+   * sliding along itself, which the normal image forces do not hold, that a heavy damping leaves crawling. */
+  itkSetMacro(VelocityQuench, bool);
+  itkGetConstMacro(VelocityQuench, bool);
+  itkBooleanMacro(VelocityQuench);
   /** Also required for convergence: the largest vertex motion in a step below this (mm; default 0 = unused). */
   itkSetMacro(MaximumMotionTolerance, double);
   itkGetConstMacro(MaximumMotionTolerance, double);
@@ -237,6 +250,8 @@ public:
   itkGetConstMacro(NumberOfRestShapeUpdates, unsigned int);
   /** Rest-shape updates made by the last run. */
   itkGetConstMacro(RestShapeUpdatesDone, unsigned int);
+  /** Steps of the last run that the VelocityQuench restarted from rest. */
+  itkGetConstMacro(NumberOfQuenches, unsigned int);
   /** Re-run the boundary search every this many steps (default 1). */
   itkSetMacro(SearchInterval, unsigned int);
   itkGetConstMacro(SearchInterval, unsigned int);
@@ -339,6 +354,8 @@ private:
   unsigned int                      m_MaximumNumberOfIterations{ 500 };
   double                            m_ConvergenceTolerance{ 1e-3 };
   double                            m_MaximumMotionTolerance{ 0.0 };
+  unsigned int                      m_ConvergenceWindow{ 1 };
+  bool                              m_VelocityQuench{ false };
   unsigned int                      m_SearchInterval{ 1 };
   bool                              m_HasBasePlane{ false };
   ModelType::PointType              m_BasePlanePoint;
@@ -355,6 +372,7 @@ private:
   unsigned int                      m_NumberOfIterations{ 0 };
   bool                              m_ReachedIterationLimit{ false };
   unsigned int                      m_NumberOfBacktrackedSteps{ 0 };
+  unsigned int                      m_NumberOfQuenches{ 0 };
   double                            m_LastMaximumMotion{ 0.0 };
   double                            m_LastMeanMotion{ 0.0 };
   SizeValueType                     m_NumberOfMatches{ 0 };

@@ -118,6 +118,10 @@ TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem
                                  << " and time step " << m_TimeStep
                                  << ": the density must be positive, the others non-negative and finite");
   }
+  if (m_ConvergenceWindow < 1)
+  {
+    itkExceptionMacro("convergence window " << m_ConvergenceWindow << " (it must be at least 1 step)");
+  }
 
   // Materials and fibres per tetrahedron; per-region internal scale.
   const SizeValueType tets = problem.Tetrahedra.size();
@@ -416,6 +420,9 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
   std::vector<double>  scale(n, 1.0), current(problem.Tetrahedra.size()), restVolume(problem.Tetrahedra.size());
   std::vector<char>    marked(n, 0);
   unsigned int         consecutive = 0;
+  long                 fromRest = -1;     // the last step that started from rest (the start, a quench, a rest update)
+  unsigned int         sinceSnapshot = 0; // steps since the positions were last kept for the window
+  std::vector<Vector3> snapshot = problem.X;
   const auto           measureRest = [&]() {
     for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
     {
@@ -450,6 +457,28 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       if (!next[v].allFinite())
       {
         itkExceptionMacro("diverged at step " << step << ": vertex " << v << " has a non-finite velocity");
+      }
+    }
+    // Beyond the paper, the quench of FIRE (Bitzek et al. 2006): a step whose velocity opposes the net force has
+    // overshot; it restarts from rest. With it a light damping settles the slow, smooth modes (the wall sliding
+    // along itself, which the normal image forces do not hold) that a heavy damping leaves crawling.
+    if (m_VelocityQuench)
+    {
+      double power = 0.0;
+      for (SizeValueType v = 0; v < n; ++v)
+      {
+        power += next[v].dot(internal[v] + forces[v]);
+      }
+      if (power < 0.0)
+      {
+        for (SizeValueType v = 0; v < n; ++v)
+        {
+          next[v] = problem.Fixed[v]
+                      ? Vector3(Vector3::Zero())
+                      : Vector3(dt * (inverseMass[v] * (internal[v] + forces[v])) / (1.0 + m_Damping * dt));
+        }
+        fromRest = step;
+        ++m_NumberOfQuenches;
       }
     }
     // Backtracking, per vertex: the vertices of a tetrahedron that this step would shrink below a tenth of its
@@ -545,7 +574,22 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     m_LastMeanMotion = total / n;
     this->UpdateProgress(static_cast<float>(step + 1) / m_MaximumNumberOfIterations);
     this->InvokeEvent(IterationEvent());
-    if (step > 2 && !held && m_LastMeanMotion < m_ConvergenceTolerance &&
+    // Settled: the mean motion per step below the tolerance, as net motion over the window's steps, so that
+    // vertices flipping between two matches (noise in real images) do not keep a settled shape moving.
+    bool settled = false;
+    if (++sinceSnapshot == m_ConvergenceWindow)
+    {
+      double drift = 0.0;
+      for (SizeValueType v = 0; v < n; ++v)
+      {
+        drift += (problem.X[v] - snapshot[v]).norm();
+      }
+      settled = drift / (n * m_ConvergenceWindow) < m_ConvergenceTolerance;
+      snapshot = problem.X;
+      sinceSnapshot = 0;
+    }
+    // A step from rest (the start, a quench, a rest-shape update) moves little whether or not the shape has settled.
+    if (settled && static_cast<long>(step) > fromRest + 3 && !held &&
         (m_MaximumMotionTolerance <= 0.0 || motion < m_MaximumMotionTolerance))
     {
       if (m_RestShapeUpdatesDone == m_NumberOfRestShapeUpdates)
@@ -560,6 +604,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       setUp();
       measureRest();
       std::fill(velocity.begin(), velocity.end(), Vector3::Zero());
+      fromRest = step;
     }
   }
   m_ReachedIterationLimit = m_MaximumNumberOfIterations > 0;
@@ -608,6 +653,7 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   }
   m_NumberOfIterations = 0;
   m_NumberOfBacktrackedSteps = 0;
+  m_NumberOfQuenches = 0;
   m_RestShapeUpdatesDone = 0;
   m_ReachedIterationLimit = false;
   m_NumberOfMatches = 0;
@@ -651,6 +697,7 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "ExternalWeight: " << m_ExternalWeight << ", FinalExtentScale: " << m_FinalExtentScale << std::endl;
   os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations
      << ", ConvergenceTolerance: " << m_ConvergenceTolerance << ", MaximumMotionTolerance: " << m_MaximumMotionTolerance
+     << ", ConvergenceWindow: " << m_ConvergenceWindow << ", VelocityQuench: " << m_VelocityQuench
      << ", SearchInterval: " << m_SearchInterval << ", NumberOfRestShapeUpdates: " << m_NumberOfRestShapeUpdates
      << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
@@ -661,7 +708,8 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << ", fixed vertices: " << m_FixedVertices.size() << ", rest positions: " << m_RestPositions.size()
      << ", fixed forces: " << m_FixedForces.size() << std::endl;
   os << indent << "Last run: " << m_NumberOfIterations << " steps (stable step " << m_StableTimeStep << ", Courant "
-     << m_CourantTimeStep << "), " << m_NumberOfBacktrackedSteps << " backtracked" << std::endl;
+     << m_CourantTimeStep << "), " << m_NumberOfBacktrackedSteps << " backtracked, " << m_NumberOfQuenches
+     << " quenched" << std::endl;
   m_BoundarySearch->Print(os, indent.GetNextIndent());
 }
 } // namespace itk
