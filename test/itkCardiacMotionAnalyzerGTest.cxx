@@ -174,8 +174,8 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 // slices and 5 frames is here with what it reaches: its base plane, estimated from the slices, moves by a whole
 // slice from frame 0 to frame 1, and held there at once the fit diverged; the tracker brings it there in
 // sub-steps (EF 3.6 points low, volumes within 8.2 %, 1.96 mm, cycle closure 3.3 mm). Not in the list (see the
-// README's limitations): SPECT with 20 % shading (EF 5.0 points low, volumes 8-23 % large, myocardium 43 %
-// small; without shading the EF was within 0.4 point but volumes 6-8 % low).
+// README's limitations): SPECT with 20 % shading (EF within 0.4 point, but volumes 2-9 % large, myocardium 21-38 %
+// small, most fits at their cap).
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
   // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.072, Ecc 0.064, Ell 0.082 (worst: the apical
