@@ -22,6 +22,7 @@
 #include "itkMeshToImageRasterizer.h"
 #include "itkMyocardialStrainFilter.h"
 #include "itkTensorMassDeformableMeshFilter.h"
+#include "itkTetrahedronGeometry.h"
 #include "itkStreamingImageFilter.h"
 #include "itkVentricularFunction.h"
 
@@ -98,6 +99,31 @@ Deform(const Loaded & l, FilterType::SolverModeType mode, bool preconditioning, 
   filter->SetConvergenceTolerance(1e-9);
   filter->Update();
   return filter;
+}
+
+// A 20 mm block of 2 x 2 x 2 cubes: its one inner vertex (the centre) and the others (its boundary).
+struct Block
+{
+  ModelType::Pointer                Model;
+  itk::IdentifierType               Centre{ 0 };
+  std::vector<itk::IdentifierType>  Boundary;
+  std::vector<ModelType::PointType> Rest;
+};
+Block
+CentredBlock()
+{
+  Block b;
+  b.Model = dbm_test::CubeBlock(2, 10.0, false);
+  for (itk::IdentifierType v = 0; v < b.Model->GetNumberOfPoints(); ++v)
+  {
+    const auto p = b.Model->GetPoint(v);
+    if (p[0] == 10.0 && p[1] == 10.0 && p[2] == 10.0)
+      b.Centre = v;
+    else
+      b.Boundary.push_back(v);
+  }
+  b.Rest = itk::TetrahedralMeshTopology::GetPositions(b.Model);
+  return b;
 }
 
 double
@@ -740,29 +766,18 @@ TEST(TensorMassDeformableMeshFilter, BacktrackingKeepsEveryTetrahedronPositive)
   // The centre vertex of a block starts 9.5 of its 10 mm towards the top face and springs back; near the stable
   // limit the first steps overshoot past the bottom face, which would invert the tetrahedra there. Halved steps
   // keep every tetrahedron positive and the run still ends at rest.
-  auto                             model = dbm_test::CubeBlock(2, 10.0, false);
-  std::vector<itk::IdentifierType> boundary;
-  itk::IdentifierType              centre = 0;
-  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
-  {
-    const auto p = model->GetPoint(v);
-    if (p[0] == 10.0 && p[1] == 10.0 && p[2] == 10.0)
-      centre = v;
-    else
-      boundary.push_back(v);
-  }
-  const auto rest = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto b = CentredBlock();
   auto       start = ModelType::New();
-  start->DeepCopy(model);
-  auto p = model->GetPoint(centre);
+  start->DeepCopy(b.Model);
+  auto p = b.Model->GetPoint(b.Centre);
   p[2] += 9.5;
-  start->SetPoint(centre, p);
+  start->SetPoint(b.Centre, p);
   start->CheckTetrahedra();
   auto filter = FilterType::New();
   filter->SetInput(start);
-  filter->SetRestPositions(rest);
-  filter->SetFixedVertices(boundary);
-  filter->SetExternalForces(Forces(model->GetNumberOfPoints(), NoForce));
+  filter->SetRestPositions(b.Rest);
+  filter->SetFixedVertices(b.Boundary);
+  filter->SetExternalForces(Forces(b.Model->GetNumberOfPoints(), NoForce));
   filter->SetMaximumNumberOfIterations(1);
   filter->Update();
   filter->SetTimeStep(0.95 * filter->GetStableTimeStep());
@@ -772,8 +787,64 @@ TEST(TensorMassDeformableMeshFilter, BacktrackingKeepsEveryTetrahedronPositive)
   filter->Update();
   EXPECT_GT(filter->GetNumberOfBacktrackedSteps(), 0u);
   EXPECT_FALSE(filter->GetReachedIterationLimit());
-  EXPECT_LT(filter->GetOutput()->GetPoint(centre).EuclideanDistanceTo(model->GetPoint(centre)), 1e-3);
+  EXPECT_LT(filter->GetOutput()->GetPoint(b.Centre).EuclideanDistanceTo(b.Model->GetPoint(b.Centre)), 1e-3);
   filter->GetOutput()->CheckTetrahedra();
+}
+
+TEST(TensorMassDeformableMeshFilter, CollapseReferenceSetsTheBacktrackingFloor)
+{
+  // A force far beyond what the block can take drives its centre vertex into the bottom face: the backtracking holds
+  // every tetrahedron at a tenth of its reference volume, the rest shape's unless a reference shape is given (here
+  // the block scaled by 2 about its centre, 8 times the volumes: the floor is then 0.8 of the rest volume).
+  const auto b = CentredBlock();
+  auto       reference = b.Rest;
+  for (auto & q : reference)
+    for (unsigned int d = 0; d < 3; ++d)
+      q[d] = 10.0 + 2.0 * (q[d] - 10.0);
+  Forces forces(b.Model->GetNumberOfPoints(), NoForce);
+  forces[b.Centre][2] = -1e3;
+  const auto smallest = [&](bool withReference) {
+    auto filter = FilterType::New();
+    filter->SetInput(b.Model);
+    filter->SetFixedVertices(b.Boundary);
+    filter->SetExternalForces(forces);
+    // Held at the floor for 50 steps, the fit would take the force for true divergence: a shorter run.
+    filter->SetMaximumNumberOfIterations(40);
+    if (withReference)
+      filter->SetCollapseReferencePositions(reference);
+    filter->Update();
+    const auto * out = filter->GetOutput();
+    out->CheckTetrahedra();
+    double ratio = std::numeric_limits<double>::max();
+    for (const auto & t : out->GetTetrahedra())
+      ratio =
+        std::min(ratio,
+                 itk::TetrahedronGeometry::SignedVolume(
+                   out->GetPoint(t[0]), out->GetPoint(t[1]), out->GetPoint(t[2]), out->GetPoint(t[3])) /
+                   itk::TetrahedronGeometry::SignedVolume(b.Rest[t[0]], b.Rest[t[1]], b.Rest[t[2]], b.Rest[t[3]]));
+    EXPECT_GT(filter->GetNumberOfBacktrackedSteps(), 0u);
+    return ratio;
+  };
+  const double plain = smallest(false), referenced = smallest(true);
+  std::cout << "smallest volume / rest volume: " << plain << " (floor 0.1), with the reference " << referenced
+            << " (floor 0.8)" << std::endl;
+  EXPECT_GE(plain, 0.1 * (1.0 - 1e-9));
+  EXPECT_LT(plain, 0.8);
+  EXPECT_GE(referenced, 0.8 * (1.0 - 1e-9));
+  // A reference must fit the model and have positive volumes.
+  auto filter = FilterType::New();
+  filter->SetInput(b.Model);
+  filter->SetExternalForces(forces);
+  filter->SetFixedVertices(b.Boundary);
+  filter->SetCollapseReferencePositions(std::vector<ModelType::PointType>(3));
+  std::string text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("collapse reference positions: 3 given for a model of"), std::string::npos) << text;
+  auto flat = b.Rest;
+  for (auto & q : flat)
+    q[2] = 0.0;
+  filter->SetCollapseReferencePositions(flat);
+  text = dbm_test::ExceptionText([&] { filter->Update(); });
+  EXPECT_NE(text.find("has volume 0 (it must be positive)"), std::string::npos) << text;
 }
 
 TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)

@@ -322,6 +322,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   };
 
   // The start frame: the input as it is, or registered and fitted from the initial transform.
+  m_DeformableFilter->SetCollapseReferencePositions({});
   ModelPointer startFit = ModelType::New();
   {
     auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), s);
@@ -354,6 +355,10 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   }
   step(PassType::StartFrameFit, s);
   const PositionsType startPositions = TetrahedralMeshTopology::GetPositions(startFit);
+  // Each frame's rest shape is the previous fit: measured from it, the backtracking's floor (a tenth of the rest
+  // volume) would fall at every frame, and on SCD0000201 a tetrahedron went from 0.76 to 3.5e-5 mm^3 through the
+  // cycle (at a 3000-step cap, degenerate in frame 0). The start fit sets it for every frame.
+  m_DeformableFilter->SetCollapseReferencePositions(startPositions);
 
   std::vector<ModelPointer> forward(N), backward(N);
   forward[s] = startFit;

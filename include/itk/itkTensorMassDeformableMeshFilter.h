@@ -156,6 +156,15 @@ public:
     m_RestPositions = rest;
     this->Modified();
   }
+  /** Positions whose tetrahedron volumes set the collapse floor of the backtracking (a tenth of each; default
+   * empty: the rest shape, re-measured at each rest-shape update). A tracker whose rest shape is the previous frame
+   * passes the start frame's shape, so that the floor does not fall by a tenth at every frame and update. */
+  void
+  SetCollapseReferencePositions(const std::vector<ModelType::PointType> & reference)
+  {
+    m_CollapseReferencePositions = reference;
+    this->Modified();
+  }
   void
   SetFixedVertices(const std::vector<IdentifierType> & vertices)
   {
@@ -298,8 +307,9 @@ private:
     std::vector<Material>                           Materials; // per tetrahedron, region scale applied
     std::vector<Vector3>                            Fibres;    // per tetrahedron, unit or zero
     TensorMassStiffness::Assembly                   K;
-    std::vector<Vector3>                            Rest;         // current rest shape
-    std::vector<Vector3>                            OriginalRest; // for the Displacement output
+    std::vector<Vector3>                            Rest;              // current rest shape
+    std::vector<Vector3>                            OriginalRest;      // for the Displacement output
+    std::vector<double>                             CollapseReference; // volumes, if a reference shape is set
     std::vector<Vector3>                            X;
     std::vector<char>                               Fixed;
     std::vector<char>                               Base;            // vertices tagged Base
@@ -342,6 +352,7 @@ private:
   std::vector<Material>             m_Materials{ Material::Isotropic(1.0, 0.3) };
   std::map<int, RegionScale>        m_RegionScales;
   std::vector<ModelType::PointType> m_RestPositions;
+  std::vector<ModelType::PointType> m_CollapseReferencePositions;
   std::vector<IdentifierType>       m_FixedVertices;
   ForceContainerType                m_FixedForces;
   SolverModeType                    m_SolverMode{ SolverModeType::Explicit };

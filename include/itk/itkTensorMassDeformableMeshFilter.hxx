@@ -88,6 +88,28 @@ TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem
       itkExceptionMacro("rest position of vertex " << v << " is not finite: " << rest[v]);
     }
   }
+  problem.CollapseReference.clear();
+  if (!m_CollapseReferencePositions.empty())
+  {
+    if (m_CollapseReferencePositions.size() != n)
+    {
+      itkExceptionMacro("collapse reference positions: " << m_CollapseReferencePositions.size()
+                                                         << " given for a model of " << n << " vertices");
+    }
+    for (const auto & t : problem.Tetrahedra)
+    {
+      const double volume = TetrahedronGeometry::SignedVolume(m_CollapseReferencePositions[t[0]],
+                                                              m_CollapseReferencePositions[t[1]],
+                                                              m_CollapseReferencePositions[t[2]],
+                                                              m_CollapseReferencePositions[t[3]]);
+      if (!(volume > 0.0))
+      {
+        itkExceptionMacro("collapse reference positions: tetrahedron "
+                          << problem.CollapseReference.size() << " has volume " << volume << " (it must be positive)");
+      }
+      problem.CollapseReference.push_back(volume);
+    }
+  }
   if (!m_FixedForces.empty() && m_FixedForces.size() != n)
   {
     itkExceptionMacro("external forces: " << m_FixedForces.size() << " given for a model of " << n << " vertices");
@@ -426,7 +448,8 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
   const auto           measureRest = [&]() {
     for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
     {
-      restVolume[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.Rest);
+      restVolume[c] = problem.CollapseReference.empty() ? TetrahedronVolume(problem.Tetrahedra[c], problem.Rest)
+                                                                  : problem.CollapseReference[c];
     }
   };
   measureRest();
@@ -706,6 +729,7 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << m_ApexPlaneNormal << ", weight " << m_ApexPlaneWeight << ")" << std::endl;
   os << indent << "Materials: " << m_Materials.size() << ", region scales: " << m_RegionScales.size()
      << ", fixed vertices: " << m_FixedVertices.size() << ", rest positions: " << m_RestPositions.size()
+     << ", collapse reference positions: " << m_CollapseReferencePositions.size()
      << ", fixed forces: " << m_FixedForces.size() << std::endl;
   os << indent << "Last run: " << m_NumberOfIterations << " steps (stable step " << m_StableTimeStep << ", Courant "
      << m_CourantTimeStep << "), " << m_NumberOfBacktrackedSteps << " backtracked, " << m_NumberOfQuenches
