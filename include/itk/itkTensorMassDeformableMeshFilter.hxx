@@ -470,13 +470,17 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       u[v] = problem.X[v] - problem.Rest[v];
     }
     TensorMassStiffness::Force(problem.Topology, problem.K, u, internal);
+    // The velocity after this step from the velocity before it (zero for a start from rest).
+    const auto advance = [&](SizeValueType v, const Vector3 & before) -> Vector3 {
+      return problem.Fixed[v]
+               ? Vector3(Vector3::Zero())
+               : Vector3((before + dt * (inverseMass[v] * (internal[v] + forces[v]))) / (1.0 + m_Damping * dt));
+    };
     for (SizeValueType v = 0; v < n; ++v)
     {
       // Damping taken implicitly, v' = (v + dt a) / (1 + c dt): stable for any damping, where the explicit
       // v' = v + dt (a - c v) diverges once c dt > 2.
-      next[v] = problem.Fixed[v]
-                  ? Vector3(Vector3::Zero())
-                  : Vector3((velocity[v] + dt * (inverseMass[v] * (internal[v] + forces[v]))) / (1.0 + m_Damping * dt));
+      next[v] = advance(v, velocity[v]);
       if (!next[v].allFinite())
       {
         itkExceptionMacro("diverged at step " << step << ": vertex " << v << " has a non-finite velocity");
@@ -496,9 +500,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       {
         for (SizeValueType v = 0; v < n; ++v)
         {
-          next[v] = problem.Fixed[v]
-                      ? Vector3(Vector3::Zero())
-                      : Vector3(dt * (inverseMass[v] * (internal[v] + forces[v])) / (1.0 + m_Damping * dt));
+          next[v] = advance(v, Vector3::Zero());
         }
         fromRest = step;
         ++m_NumberOfQuenches;
