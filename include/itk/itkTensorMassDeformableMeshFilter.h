@@ -83,10 +83,10 @@ operator<<(std::ostream & out, const TensorMassDeformableMeshFilterEnums::Solver
  * honours AbortGenerateData. The stable step is 2 / sqrt(lambda_max) of the preconditioned (or mass-scaled)
  * stiffness plus the bound of the external springs; TimeStep 0 (default) takes half of it. It never returns an
  * inverted or non-finite model: the vertices of a tetrahedron that a step would shrink below a tenth of its rest
- * volume (or of its SetCollapseReferencePositions volume) have their step (and velocity) halved, up to 8 times, then are held for that step, while the others
- * move on; this absorbs a wrong match that would crush an element. When more than 5 % of the vertices are held
- * for 50 consecutive steps (the forces crush the mesh), or a value is not finite, it throws, naming the step,
- * the tetrahedron and its volume.
+ * volume (or of its SetCollapseReferencePositions volume) have their step (and velocity) halved, up to 8 times, then
+ * are held for that step, while the others move on; this absorbs a wrong match that would crush an element. When more
+ * than 5 % of the vertices are held for 50 consecutive steps (the forces crush the mesh), or a value is not finite, it
+ * throws, naming the step, the tetrahedron and its volume.
  *
  * SolverMode Static solves K (x - x0) = F once for the (fixed or initial image) forces with a conjugate
  * gradient, which needs fixed vertices to remove the rigid motions.
