@@ -28,6 +28,7 @@
 #include "vnl/vnl_det.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
 
 #include <gtest/gtest.h>
 
@@ -247,6 +248,198 @@ TEST(BoundaryPointSearch, LocatesEdgesBetweenSamplesAndIgnoresNoise)
             << outliers[1] << " smoothed" << std::endl;
   EXPECT_LT(outliers[1], 0.02 * total);
   EXPECT_GT(outliers[0], 5 * outliers[1]);
+}
+
+namespace
+{
+// The search written the plain way, as an independent reference: the whole profile of every vertex sampled with
+// ITK's LinearInterpolateImageFunction, smoothed, differentiated, then scanned nearest first.
+std::vector<SearchType::Match>
+PlainSearch(const SearchType & search, const ImageType * image, const SearchType::Target & target,
+            const std::vector<ModelType::PointType> & positions, const std::vector<SearchType::VectorType> & normals)
+{
+  auto interpolator = itk::LinearInterpolateImageFunction<ImageType, double>::New();
+  interpolator->SetInputImage(image);
+  const double        h = search.GetProfileStep();
+  const double        sigma = search.GetEffectiveProfileSmoothing(image);
+  const int           r = sigma > 0.0 ? static_cast<int>(std::ceil(3.0 * sigma / h)) : 0;
+  std::vector<double> kernel(2 * r + 1, 1.0);
+  double              total = 0.0;
+  for (int j = -r; j <= r && r > 0; ++j)
+    total += kernel[j + r] = std::exp(-0.5 * (j * h / sigma) * (j * h / sigma));
+  for (auto & w : kernel)
+    w /= r > 0 ? total : 1.0;
+  const auto                     spacing = image->GetSpacing();
+  const double                   smallest = std::min({ spacing[0], spacing[1], spacing[2] });
+  std::vector<SearchType::Match> matches(target.SurfaceVertices.size());
+  for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+  {
+    const auto   v = target.SurfaceVertices[s];
+    const auto & p = search.GetSurfaceParameters(target.VertexSurface[s]);
+    const int    n = static_cast<int>(std::floor(p.Extent * search.GetExtentScale() / h));
+    if (n < 0 || !(p.Extent > 0.0))
+      continue;
+    const int margin = 2 + static_cast<int>(std::ceil(search.GetInsideOffset() / h)) + r;
+    const int count = 2 * (n + margin) + 1, centre = n + margin;
+    // Whole profile: raw samples, then smoothed; NaN marks a sample that is outside the image or not finite.
+    const double        nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<double> raw(count, nan), profile(count, nan);
+    const auto          first = positions[v] + normals[v] * (-centre * h), second = first + normals[v] * h;
+    const auto          a = image->TransformPhysicalPointToContinuousIndex<double>(first);
+    const auto          b = image->TransformPhysicalPointToContinuousIndex<double>(second);
+    for (int k = 0; k < count; ++k)
+    {
+      itk::ContinuousIndex<double, 3> index;
+      for (unsigned int d = 0; d < 3; ++d)
+        index[d] = a[d] + k * (b[d] - a[d]);
+      if (interpolator->IsInsideBuffer(index))
+        raw[k] = interpolator->EvaluateAtContinuousIndex(index);
+    }
+    for (int k = r; k + r < count; ++k)
+    {
+      double sum = 0.0;
+      for (int j = -r; j <= r; ++j)
+        sum += kernel[j + r] * raw[k + j];
+      profile[k] = sum; // NaN when any sample of its window is
+    }
+    const auto dI = [&](int k) { return (profile[k + 1] - profile[k - 1]) / (2.0 * h); };
+    const auto oriented = [&](double g) { return p.GradientSign == 0 ? std::abs(g) : p.GradientSign * g; };
+    const int  insideSteps = static_cast<int>(std::lround(search.GetInsideOffset() / h));
+    int        best = -1;
+    for (int offset = 0; offset <= n && best < 0; ++offset)
+      for (const int sign : { 1, -1 })
+      {
+        const int k = centre + sign * offset;
+        bool      ok = std::isfinite(profile[k - insideSteps]);
+        for (int j = -2; j <= 2; ++j)
+          ok = ok && std::isfinite(profile[k + j]);
+        if (ok && oriented(dI(k)) > 0.0 && oriented(dI(k)) >= p.GradientThreshold &&
+            oriented(dI(k)) >= oriented(dI(k - 1)) && oriented(dI(k)) > oriented(dI(k + 1)) &&
+            profile[k - insideSteps] >= p.InsideMinimum && profile[k - insideSteps] <= p.InsideMaximum)
+        {
+          best = k;
+          break;
+        }
+        if (offset == 0)
+          break;
+      }
+    if (best < 0)
+      continue;
+    const double gm = dI(best - 1), g0 = dI(best), gp = dI(best + 1), c = gm - 2.0 * g0 + gp;
+    auto &       m = matches[s];
+    m.Found = true;
+    m.Distance = (best - centre + (c != 0.0 ? std::max(-0.5, std::min(0.5, 0.5 * (gm - gp) / c)) : 0.0)) * h;
+    m.Point = positions[v] + normals[v] * m.Distance;
+    double along = 0.0;
+    for (unsigned int i = 0; i < 3; ++i)
+    {
+      double dn = 0.0;
+      for (unsigned int j = 0; j < 3; ++j)
+        dn += normals[v][j] * image->GetDirection()(j, i);
+      along += dn * dn * spacing[i] * spacing[i];
+    }
+    m.Weight = p.Weight * smallest * smallest / along;
+  }
+  return matches;
+}
+} // namespace
+
+TEST(BoundaryPointSearch, AgreesWithAPlainSearchOnAnObliqueAnisotropicImage)
+{
+  // A rotated, anisotropic image whose region does not start at index 0, with a noisy spherical edge (radius
+  // 13 mm), a slab of NaN voxels, and sides that the profiles of a 30 mm cube leave: every path of the search
+  // (profiles inside, leaving the image, crossing invalid voxels, without a candidate) against the plain search.
+  auto                   image = ImageType::New();
+  ImageType::RegionType  region({ { 3, -2, 5 } }, { { 40, 44, 14 } });
+  ImageType::SpacingType spacing;
+  spacing[0] = 0.9;
+  spacing[1] = 1.1;
+  spacing[2] = 2.5;
+  image->SetRegions(region);
+  image->SetSpacing(spacing);
+  const double             angle = 20.0 * M_PI / 180.0;
+  ImageType::DirectionType direction;
+  direction.SetIdentity();
+  direction(0, 0) = direction(1, 1) = std::cos(angle);
+  direction(0, 1) = -std::sin(angle);
+  direction(1, 0) = std::sin(angle);
+  image->SetDirection(direction);
+  ImageType::PointType origin; // the index (3, -2, 5) + (20, 22, 7) at (-3, 1, 0.5) mm: x spans about 36 mm
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    const double centre[3] = { -3.0, 1.0, 0.5 }, index[3] = { 23.0, 20.0, 12.0 };
+    origin[i] = centre[i];
+    for (unsigned int j = 0; j < 3; ++j)
+      origin[i] -= direction(i, j) * spacing[j] * index[j];
+  }
+  image->SetOrigin(origin);
+  image->Allocate();
+  std::mt19937                                 rng(7);
+  std::normal_distribution<double>             noise(0.0, 25.0);
+  itk::ImageRegionIteratorWithIndex<ImageType> it(image, region);
+  for (; !it.IsAtEnd(); ++it)
+  {
+    ImageType::PointType x;
+    image->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    const double radius = x.GetVectorFromOrigin().GetNorm();
+    it.Set(it.GetIndex()[0] < 8 ? std::numeric_limits<float>::quiet_NaN()
+                                : static_cast<float>(800.0 - 700.0 / (1.0 + std::exp(-(radius - 13.0))) + noise(rng)));
+  }
+  auto                                   model = CubeModel(4);
+  const itk::TetrahedralMeshTopology     topology(model);
+  auto                                   positions = itk::TetrahedralMeshTopology::GetPositions(model);
+  auto                                   normals = topology.ComputeVertexNormals(positions);
+  std::uniform_real_distribution<double> tilt(-0.4, 0.4), shift(-1.0, 1.0);
+  for (itk::SizeValueType v = 0; v < positions.size(); ++v) // oblique normals, positions off the sample grid
+  {
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      normals[v][d] += tilt(rng);
+      positions[v][d] += shift(rng);
+    }
+    normals[v].Normalize();
+  }
+  unsigned int found = 0, missed = 0;
+  for (int variant = 0; variant < 3; ++variant)
+  {
+    auto                          search = SearchType::New();
+    SearchType::SurfaceParameters p;
+    p.Extent = 9.0;
+    p.GradientSign = variant == 0 ? 0 : -1;
+    p.GradientThreshold = variant == 2 ? 60.0 : 0.0;
+    p.InsideMinimum = variant == 2 ? 500.0 : -1e300;
+    p.Weight = 0.7;
+    search->SetSurfaceParameters(Surface::Epicardium, p);
+    search->SetProfileStep(variant == 1 ? 0.3 : 0.5);
+    const auto target = search->Bind(image, model, topology);
+    const auto matches = search->Search(target, positions, normals);
+    const auto expected = PlainSearch(*search, image, target, positions, normals);
+    ASSERT_EQ(matches.size(), expected.size());
+    for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      ASSERT_EQ(matches[s].Found, expected[s].Found)
+        << "variant " << variant << ", vertex " << target.SurfaceVertices[s];
+      if (!expected[s].Found)
+      {
+        ++missed;
+        continue;
+      }
+      ++found;
+      EXPECT_NEAR(matches[s].Distance, expected[s].Distance, 1e-9) << "variant " << variant << ", vertex " << s;
+      EXPECT_NEAR(matches[s].Point.EuclideanDistanceTo(expected[s].Point), 0.0, 1e-9);
+      EXPECT_NEAR(matches[s].Weight, expected[s].Weight, 1e-12);
+    }
+  }
+  // Both outcomes occur often enough for the comparison to mean something.
+  std::cout << "matches compared: " << found << " found, " << missed << " not found" << std::endl;
+  EXPECT_GT(found, 100u);
+  EXPECT_GT(missed, 30u);
+  // An inside offset on the wrong side is named.
+  auto search = SearchType::New();
+  search->SetInsideOffset(-1.0);
+  const auto target = search->Bind(image, model, topology);
+  EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(target, positions, normals); }).find("inside offset -1"),
+            std::string::npos);
 }
 
 TEST(SymmetricAffineICPRegistration, RecoversAKnownMotionOfAnImageMadeFromTheModel)

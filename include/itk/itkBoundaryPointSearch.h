@@ -20,7 +20,7 @@
 
 #include "DeformableBiomechanicalModelsExport.h"
 #include "itkBiomechanicalModel.h"
-#include "itkLinearInterpolateImageFunction.h"
+#include "itkImage.h"
 #include "itkMultiThreaderBase.h"
 #include "itkObject.h"
 #include "itkTetrahedralMeshTopology.h"
@@ -97,6 +97,7 @@ public:
   itkTypeMacro(BoundaryPointSearch, Object);
 
   using ImageType = TImage;
+  static_assert(ImageType::ImageDimension == 3, "the profiles are sampled in a 3D image (the model's space)");
   using PointType = BiomechanicalModel::PointType;
   using VectorType = Vector<double, 3>;
 
@@ -164,16 +165,14 @@ public:
   itkSetMacro(InsideOffset, double);
   itkGetConstMacro(InsideOffset, double);
 
-  using InterpolatorType = LinearInterpolateImageFunction<ImageType, double>;
   /** What one run searches: the image, and per surface vertex of the model (TetrahedralMeshTopology::
    * GetSurfaceVertices order) its surface class and region, from the model's SurfaceTag and RegionLabel. */
   struct Target
   {
-    typename ImageType::ConstPointer   Image;
-    typename InterpolatorType::Pointer Interpolator;
-    std::vector<IdentifierType>        SurfaceVertices;
-    std::vector<SurfaceClass>          VertexSurface;
-    std::vector<int>                   VertexRegion; // the smallest RegionLabel of the vertex's tetrahedra
+    typename ImageType::ConstPointer Image;
+    std::vector<IdentifierType>      SurfaceVertices;
+    std::vector<SurfaceClass>        VertexSurface;
+    std::vector<int>                 VertexRegion; // the smallest RegionLabel of the vertex's tetrahedra
   };
 
   /** Bind the search to an image (non-empty, with a finite value) and a model. */

@@ -20,8 +20,10 @@
 
 #include "itkBoundaryPointSearch.h"
 
+#include "itkMath.h"
 #include "itkModelImageOverlap.h"
 #include "itkMultiThreaderBase.h"
+#include "itkNumericTraits.h"
 
 #include <cmath>
 
@@ -50,8 +52,6 @@ BoundaryPointSearch<TImage>::Bind(const ImageType * image, const BiomechanicalMo
   ModelImageOverlap::CheckFinite(image, "boundary search");
   Target target;
   target.Image = image;
-  target.Interpolator = InterpolatorType::New();
-  target.Interpolator->SetInputImage(image);
   target.SurfaceVertices = topology.GetSurfaceVertices();
   target.VertexSurface.resize(target.SurfaceVertices.size());
   target.VertexRegion.resize(target.SurfaceVertices.size());
@@ -91,13 +91,18 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
                                     const std::vector<VectorType> & normals, double callExtentScale,
                                     MultiThreaderBase * threader) const -> std::vector<Match>
 {
-  if (!target.Image || !target.Interpolator)
+  if (!target.Image)
   {
     itkExceptionMacro("the search target has no image: make it with Bind()");
   }
   if (!(m_ProfileStep > 0.0))
   {
     itkExceptionMacro("profile step " << m_ProfileStep << " must be positive");
+  }
+  if (!(m_InsideOffset >= 0.0))
+  {
+    itkExceptionMacro("inside offset " << m_InsideOffset
+                                       << " mm must be non-negative (it is read on the model's side)");
   }
   // Where the model is now (after any initial transform): outside the image, nothing could be found.
   std::vector<PointType> surface;
@@ -155,8 +160,65 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     }
     return along > 0.0 ? smallest * smallest / along : 1.0;
   };
+  // Trilinear interpolation straight from the buffer, with the arithmetic of ITK's LinearInterpolateImageFunction
+  // (the same value bit for bit: an axis is interpolated when the index lies past its sample and a next sample
+  // exists, in the order x, y, z) but without its per-sample virtual call and index-to-offset products: sampling
+  // the profiles is most of a fit's time.
+  using RealType = typename NumericTraits<typename ImageType::PixelType>::RealType;
+  const auto * const buffer = target.Image->GetBufferPointer();
+  const auto &       bufferedRegion = target.Image->GetBufferedRegion();
+  IndexValueType     lowest[3], highest[3];
+  OffsetValueType    stride[3];
+  double             within[2][3]; // the continuous-index range of the buffer, as ITK's IsInsideBuffer
+  OffsetValueType    jump = 1;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    lowest[d] = bufferedRegion.GetIndex()[d];
+    highest[d] = lowest[d] + static_cast<IndexValueType>(bufferedRegion.GetSize()[d]) - 1;
+    within[0][d] = static_cast<double>(lowest[d] - 0.5);
+    within[1][d] = static_cast<double>(highest[d] + 0.5);
+    stride[d] = jump;
+    jump *= static_cast<OffsetValueType>(bufferedRegion.GetSize()[d]);
+  }
+  const auto sample = [&](const double * index, double & value) {
+    OffsetValueType offset = 0, step[3];
+    double          distance[3];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      if (!(index[d] >= within[0][d] && index[d] < within[1][d]))
+      {
+        return false;
+      }
+      const IndexValueType base = std::max(lowest[d], Math::Floor<IndexValueType>(index[d]));
+      distance[d] = index[d] - static_cast<double>(base);
+      step[d] = distance[d] > 0.0 && base < highest[d] ? stride[d] : 0;
+      offset += (base - lowest[d]) * stride[d];
+    }
+    const auto * const p = buffer + offset;
+    const auto         lerp = [](RealType a, RealType b, double t, OffsetValueType s) {
+      return s != 0 ? static_cast<RealType>(a + (b - a) * t) : a;
+    };
+    const auto along = [&](const auto * q) { // x then y, at one z
+      const RealType x0 = lerp(q[0], q[step[0]], distance[0], step[0]);
+      if (step[1] == 0)
+      {
+        return x0;
+      }
+      return lerp(x0, lerp(q[step[1]], q[step[1] + step[0]], distance[0], step[0]), distance[1], step[1]);
+    };
+    const RealType z0 = along(p);
+    value =
+      static_cast<double>(step[2] != 0 ? static_cast<RealType>(z0 + (along(p + step[2]) - z0) * distance[2]) : z0);
+    return true;
+  };
+  // Per work unit, the buffers of one profile, reused from vertex to vertex.
+  struct Scratch
+  {
+    std::vector<double> Raw, Profile;
+    std::vector<char>   RawValid, ProfileValid;
+  };
   std::vector<Match> matches(target.SurfaceVertices.size());
-  const auto         search = [&](SizeValueType s) {
+  const auto         search = [&](SizeValueType s, Scratch & scratch) {
     const IdentifierType      v = target.SurfaceVertices[s];
     const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
     double                    extentScale = m_ExtentScale * callExtentScale, weight = p.Weight;
@@ -176,56 +238,83 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     // the smoothing kernel.
     const int margin = 2 + static_cast<int>(std::ceil(m_InsideOffset / m_ProfileStep)) + kernelRadius;
     const int count = 2 * (n + margin) + 1;
-    // Samples are taken and smoothed only where the nearest-first scan below looks (lazily, memoised): it
-    // usually stops within a few samples of the vertex, so most of the profile is never needed. The values are
-    // the same as if the whole profile were computed first.
-    std::vector<double> raw(count), profile(count);
-    std::vector<char>   rawState(count, 0), profileState(count, 0); // 0: not yet computed, 1: valid, 2: invalid
+    // Samples are taken and smoothed only where the nearest-first scan below looks: a window around the vertex
+    // that grows with the scan, which usually stops within a few samples of the vertex, so most of the profile is
+    // never needed. The values are the same as if the whole profile were computed first.
+    scratch.Raw.resize(count);
+    scratch.Profile.resize(count);
+    scratch.RawValid.resize(count);
+    scratch.ProfileValid.resize(count);
+    double * const raw = scratch.Raw.data();
+    double * const profile = scratch.Profile.data();
+    char * const   rawValid = scratch.RawValid.data();
+    char * const   profileValid = scratch.ProfileValid.data();
     // The profile is a line: sampled in continuous-index space, one physical-to-index transform per vertex.
     using IndexType = ContinuousIndex<double, ImageType::ImageDimension>;
     const PointType first = positions[v] + normals[v] * (-(n + margin) * m_ProfileStep);
     const PointType second = first + normals[v] * m_ProfileStep;
     const IndexType start = target.Image->template TransformPhysicalPointToContinuousIndex<double>(first);
     const IndexType next = target.Image->template TransformPhysicalPointToContinuousIndex<double>(second);
-    const auto      rawValid = [&](int k) {
-      if (rawState[k] == 0)
+    // The computed samples: raw[rawLow .. rawHigh], profile[profileLow .. profileHigh] (empty at first).
+    int        rawLow = 0, rawHigh = -1, profileLow = 0, profileHigh = -1;
+    const auto takeRaw = [&](int k) {
+      double index[3];
+      for (unsigned int d = 0; d < ImageType::ImageDimension; ++d)
       {
-        IndexType index;
-        for (unsigned int d = 0; d < ImageType::ImageDimension; ++d)
-        {
-          index[d] = start[d] + k * (next[d] - start[d]);
-        }
-        rawState[k] = 2;
-        if (target.Interpolator->IsInsideBuffer(index))
-        {
-          raw[k] = target.Interpolator->EvaluateAtContinuousIndex(index);
-          rawState[k] = std::isfinite(raw[k]) ? 1 : 2;
-        }
+        index[d] = start[d] + k * (next[d] - start[d]);
       }
-      return rawState[k] == 1;
+      rawValid[k] = sample(index, raw[k]) && std::isfinite(raw[k]);
     };
     // Gaussian smoothing along the profile; a sample is valid when its whole window is.
-    const auto valid = [&](int k) {
-      if (profileState[k] == 0)
+    const auto smooth = [&](int k) {
+      profileValid[k] = 0;
+      if (k < kernelRadius || k + kernelRadius >= count)
       {
-        profileState[k] = 2;
-        if (k >= kernelRadius && k + kernelRadius < count)
-        {
-          double sum = 0.0;
-          bool   ok = true;
-          for (int j = -kernelRadius; j <= kernelRadius && ok; ++j)
-          {
-            ok = rawValid(k + j);
-            sum += kernel[j + kernelRadius] * raw[k + j];
-          }
-          if (ok)
-          {
-            profile[k] = sum;
-            profileState[k] = 1;
-          }
-        }
+        return;
       }
-      return profileState[k] == 1;
+      if (rawLow > rawHigh)
+      {
+        rawLow = k - kernelRadius;
+        rawHigh = rawLow - 1;
+      }
+      // The profile's window grows by one sample at a time, so the raw samples stay contiguous too.
+      for (; rawLow > k - kernelRadius;)
+      {
+        takeRaw(--rawLow);
+      }
+      for (; rawHigh < k + kernelRadius;)
+      {
+        takeRaw(++rawHigh);
+      }
+      double sum = 0.0;
+      char   ok = 1;
+      for (int j = -kernelRadius; j <= kernelRadius; ++j)
+      {
+        ok &= rawValid[k + j];
+        sum += kernel[j + kernelRadius] * raw[k + j];
+      }
+      profile[k] = sum;
+      profileValid[k] = ok;
+    };
+    const auto valid = [&](int k) {
+      if (k < 0 || k >= count)
+      {
+        return false;
+      }
+      if (profileLow > profileHigh)
+      {
+        smooth(k);
+        profileLow = profileHigh = k;
+      }
+      for (; profileLow > k;)
+      {
+        smooth(--profileLow);
+      }
+      for (; profileHigh < k;)
+      {
+        smooth(++profileHigh);
+      }
+      return profileValid[k] != 0;
     };
     const auto derivative = [&](int k) { return (profile[k + 1] - profile[k - 1]) / (2.0 * m_ProfileStep); };
     const int  insideSteps = static_cast<int>(std::lround(m_InsideOffset / m_ProfileStep));
@@ -277,8 +366,22 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     own = MultiThreaderBase::New();
     threader = own;
   }
-  // No filter given: the calling filter reports its own progress over its iterations.
-  threader->ParallelizeArray(0, target.SurfaceVertices.size(), search, nullptr);
+  // One contiguous block of vertices per work unit (as ParallelizeArray would split them), each with its own
+  // buffers. No filter given: the calling filter reports its own progress over its iterations.
+  const SizeValueType total = target.SurfaceVertices.size();
+  const SizeValueType blocks =
+    std::max<SizeValueType>(1, std::min<SizeValueType>(total, threader->GetNumberOfWorkUnits()));
+  threader->ParallelizeArray(
+    0,
+    blocks,
+    [&](SizeValueType b) {
+      Scratch scratch;
+      for (SizeValueType s = b * total / blocks; s < (b + 1) * total / blocks; ++s)
+      {
+        search(s, scratch);
+      }
+    },
+    nullptr);
   return matches;
 }
 
