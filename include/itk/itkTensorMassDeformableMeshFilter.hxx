@@ -439,7 +439,8 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
   setUp();
 
   std::vector<Vector3> velocity(n, Vector3::Zero()), next(n), trial(n), internal, u(n), forces;
-  std::vector<double>  scale(n, 1.0), current(problem.Tetrahedra.size()), restVolume(problem.Tetrahedra.size());
+  std::vector<double>  scale(n, 1.0), current(problem.Tetrahedra.size()), restVolume(problem.Tetrahedra.size()),
+    trialVolume(problem.Tetrahedra.size());
   std::vector<char>    marked(n, 0);
   unsigned int         consecutive = 0;
   long                 fromRest = -1;     // the last step that started from rest (the start, a quench, a rest update)
@@ -510,9 +511,13 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     // rest volume have their step halved, up to 8 times, then are held where they are; the others move on. Holding
     // a vertex changes its other tetrahedra, so holding goes on until no tetrahedron collapses (it ends: a
     // tetrahedron whose four vertices are held keeps its current, positive volume).
-    for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
+    // The volumes now: those of the previous step's last trial, which became the positions (computed once).
+    if (step == 0)
     {
-      current[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.X);
+      for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
+      {
+        current[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.X);
+      }
     }
     std::fill(scale.begin(), scale.end(), 1.0);
     for (SizeValueType v = 0; v < n; ++v)
@@ -529,6 +534,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
       {
         const double volume = TetrahedronVolume(problem.Tetrahedra[c], trial);
+        trialVolume[c] = volume;
         if (volume < collapse * restVolume[c] && volume < current[c])
         {
           any = true;
@@ -561,7 +567,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     }
     for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
     {
-      const double volume = TetrahedronVolume(problem.Tetrahedra[c], trial);
+      const double volume = trialVolume[c]; // of the last trial: the loop above ends with a pass over them all
       if (!(volume > 0.0))
       {
         itkExceptionMacro("diverged at step " << step << ": tetrahedron " << c << " inverted (volume " << volume
@@ -593,6 +599,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       total += delta;
     }
     problem.X.swap(trial);
+    current.swap(trialVolume);
     this->StoreLastForces(forces);
     ++m_NumberOfIterations;
     m_LastMaximumMotion = motion;
