@@ -161,9 +161,9 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     return along > 0.0 ? smallest * smallest / along : 1.0;
   };
   // Trilinear interpolation straight from the buffer, with the arithmetic of ITK's LinearInterpolateImageFunction
-  // (the same value bit for bit: an axis is interpolated when the index lies past its sample and a next sample
-  // exists, in the order x, y, z) but without its per-sample virtual call and index-to-offset products: sampling
-  // the profiles is most of a fit's time.
+  // (the same value bit for bit where the samples are finite: an axis is interpolated when the index lies past its
+  // sample and a next sample exists, in the order x, y, z) but without its per-sample virtual call, branches and
+  // index-to-offset products: sampling the profiles is most of a fit's time.
   using RealType = typename NumericTraits<typename ImageType::PixelType>::RealType;
   const auto * const buffer = target.Image->GetBufferPointer();
   const auto &       bufferedRegion = target.Image->GetBufferedRegion();
@@ -194,21 +194,15 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       step[d] = distance[d] > 0.0 && base < highest[d] ? stride[d] : 0;
       offset += (base - lowest[d]) * stride[d];
     }
+    // Where ITK skips an axis its step is 0 here, so that the "next" sample is the same one and the lerp returns it
+    // unchanged: the same value for finite samples, a non-finite one (invalid either way) otherwise.
     const auto * const p = buffer + offset;
-    const auto         lerp = [](RealType a, RealType b, double t, OffsetValueType s) {
-      return s != 0 ? static_cast<RealType>(a + (b - a) * t) : a;
+    const auto         lerp = [](RealType a, RealType b, double t) { return static_cast<RealType>(a + (b - a) * t); };
+    const auto         plane = [&](const auto * q) { // x then y, at one z
+      return lerp(
+        lerp(q[0], q[step[0]], distance[0]), lerp(q[step[1]], q[step[1] + step[0]], distance[0]), distance[1]);
     };
-    const auto along = [&](const auto * q) { // x then y, at one z
-      const RealType x0 = lerp(q[0], q[step[0]], distance[0], step[0]);
-      if (step[1] == 0)
-      {
-        return x0;
-      }
-      return lerp(x0, lerp(q[step[1]], q[step[1] + step[0]], distance[0], step[0]), distance[1], step[1]);
-    };
-    const RealType z0 = along(p);
-    value =
-      static_cast<double>(step[2] != 0 ? static_cast<RealType>(z0 + (along(p + step[2]) - z0) * distance[2]) : z0);
+    value = static_cast<double>(lerp(plane(p), plane(p + step[2]), distance[2]));
     return true;
   };
   // Per work unit, the buffers of one profile, reused from vertex to vertex.
