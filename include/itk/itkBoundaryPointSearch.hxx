@@ -249,8 +249,10 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     const PointType second = first + normals[v] * m_ProfileStep;
     const IndexType start = target.Image->template TransformPhysicalPointToContinuousIndex<double>(first);
     const IndexType next = target.Image->template TransformPhysicalPointToContinuousIndex<double>(second);
-    // The computed samples: raw[rawLow .. rawHigh], profile[profileLow .. profileHigh] (empty at first).
-    int        rawLow = 0, rawHigh = -1, profileLow = 0, profileHigh = -1;
+    // The computed samples: raw[rawLow .. rawHigh], profile[profileLow .. profileHigh], empty at first at the
+    // vertex's sample; they grow one sample at a time, so they stay contiguous.
+    const int  centre = n + margin;
+    int        rawLow = centre, rawHigh = centre - 1, profileLow = centre, profileHigh = centre - 1;
     const auto takeRaw = [&](int k) {
       double index[3];
       for (unsigned int d = 0; d < ImageType::ImageDimension; ++d)
@@ -266,12 +268,6 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       {
         return;
       }
-      if (rawLow > rawHigh)
-      {
-        rawLow = k - kernelRadius;
-        rawHigh = rawLow - 1;
-      }
-      // The profile's window grows by one sample at a time, so the raw samples stay contiguous too.
       for (; rawLow > k - kernelRadius;)
       {
         takeRaw(--rawLow);
@@ -294,11 +290,6 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       if (k < 0 || k >= count)
       {
         return false;
-      }
-      if (profileLow > profileHigh)
-      {
-        smooth(k);
-        profileLow = profileHigh = k;
       }
       for (; profileLow > k;)
       {

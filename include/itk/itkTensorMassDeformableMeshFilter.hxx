@@ -454,6 +454,11 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     }
   };
   measureRest();
+  // The volumes now; after each step those of its last trial, which became the positions (computed once).
+  for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
+  {
+    current[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.X);
+  }
   for (unsigned int step = 0; step < m_MaximumNumberOfIterations; ++step)
   {
     if (this->GetAbortGenerateData())
@@ -511,14 +516,6 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     // rest volume have their step halved, up to 8 times, then are held where they are; the others move on. Holding
     // a vertex changes its other tetrahedra, so holding goes on until no tetrahedron collapses (it ends: a
     // tetrahedron whose four vertices are held keeps its current, positive volume).
-    // The volumes now: those of the previous step's last trial, which became the positions (computed once).
-    if (step == 0)
-    {
-      for (SizeValueType c = 0; c < problem.Tetrahedra.size(); ++c)
-      {
-        current[c] = TetrahedronVolume(problem.Tetrahedra[c], problem.X);
-      }
-    }
     std::fill(scale.begin(), scale.end(), 1.0);
     for (SizeValueType v = 0; v < n; ++v)
     {
