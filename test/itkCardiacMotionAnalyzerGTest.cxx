@@ -98,6 +98,7 @@ struct PhantomCase
   double                     Myocardium;       // relative, every frame
   double                     Closure;          // cycle-closure error, voxels
   bool                       SubSteps;         // whether a frame's base must be brought to its plane in sub-steps
+  unsigned int               FitsAtCap;        // fits that may stop at their iteration cap instead of settling
 };
 
 class CardiacMotionAnalyzerOnThePhantom : public ::testing::TestWithParam<PhantomCase>
@@ -145,6 +146,12 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
     EXPECT_NEAR(analyzer->GetMyocardiumVolumes()[t] / phantom->GetMyocardiumVolume(), 1.0, c.Myocardium)
       << "frame " << t;
   EXPECT_EQ(!analyzer->GetModifiableTracker()->GetFramesFittedInSubSteps().empty(), c.SubSteps);
+  // The fits settle: each stops by convergence, not at its cap (on bFFE 5 of 29 did while a fit circling its
+  // minimum, quenched every 4 steps, was never taken for converged).
+  unsigned int atCap = 0;
+  for (const auto & warning : analyzer->GetWarnings())
+    atCap += warning.find("stopped at its iteration cap") != std::string::npos;
+  EXPECT_LE(atCap, c.FitsAtCap);
   // End-systolic strain per AHA segment against the exact strain.
   const unsigned int es = s.Closed.EndSystolicFrame;
   const auto         exactStrain =
@@ -178,12 +185,12 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 // small, most fits at their cap).
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
-  // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.072, Ecc 0.064, Ell 0.082 (worst: the apical
-  // cap, segment 17, whose 1 mm motion is below the voxel; segments 1-16 Ecc within 0.03), on black-blood 0.23,
-  // 0.12, 0.18: bounds just above.
+  // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.073, Ecc 0.053, Ell 0.067 (worst: the apical
+  // cap, segment 17, whose 1 mm motion is below the voxel; segments 1-16 Ecc within 0.03), on black-blood 0.22,
+  // 0.12, 0.18: bounds just above. Fits at their cap: bFFE none, black-blood 3.
   ::testing::Values(
-    PhantomCase{ dbm_registration::Modality::BrightBlood, 1.0, 0.02, 0.5, { 0.09, 0.075, 0.10 }, 0.05, 2.0, false },
-    PhantomCase{ dbm_registration::Modality::BlackBlood, 5.0, 0.09, 1.75, { 0.25, 0.14, 0.20 }, 0.09, 3.0, true }),
+    PhantomCase{ dbm_registration::Modality::BrightBlood, 1.0, 0.02, 0.5, { 0.09, 0.075, 0.10 }, 0.05, 2.0, false, 0 },
+    PhantomCase{ dbm_registration::Modality::BlackBlood, 5.0, 0.09, 1.75, { 0.25, 0.14, 0.20 }, 0.09, 3.0, true, 3 }),
   [](const ::testing::TestParamInfo<PhantomCase> & testCase) {
     return testCase.param.Modality == dbm_registration::Modality::BrightBlood ? std::string("bFFE")
                                                                               : std::string("blackblood");
@@ -344,7 +351,7 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
   };
   // With the slices' intensities evened out and the apex held (the defaults), SCD0000201's EF is within the
   // issue's 5 points and its volumes within 10 %; the first patient's cavity is 21-25 % small (3.2 mm from the
-  // contours: trabeculae the experts leave in the cavity) and its EF 3.4 points high.
+  // contours: trabeculae the experts leave in the cavity) and its EF 3.0 points high; SCD0000201 EF 4.1 low.
   for (const Bound & bound : { Bound{ "SCD0000101", 0.26, 4.0, 3.5 }, Bound{ "SCD0000201", 0.10, 5.0, 2.75 } })
   {
     const auto patient = dbm_sunnybrook::Load(bound.name);

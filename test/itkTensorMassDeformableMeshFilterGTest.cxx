@@ -847,6 +847,58 @@ TEST(TensorMassDeformableMeshFilter, CollapseReferenceSetsTheBacktrackingFloor)
   EXPECT_NE(text.find("has volume 0 (it must be positive)"), std::string::npos) << text;
 }
 
+TEST(TensorMassDeformableMeshFilter, ConvergesWithAFewVerticesHeldAtTheCollapseFloor)
+{
+  // The pressure load plus a force on one endocardial vertex far beyond what its tetrahedra can take: they sit at the
+  // collapse floor and the backtracking holds their vertices at every step, while the rest of the ventricle settles.
+  // A step that held a few vertices still measures convergence (it was never taken for it: the fit ran to its cap).
+  const auto l = Load(0.002);
+  Forces     forces = l.pressure;
+  const auto x = itk::TetrahedralMeshTopology::GetPositions(l.source->GetOutput());
+  // The endocardial vertex nearest the middle of the long axis (z), pushed 100 times harder than the whole pressure.
+  double low = std::numeric_limits<double>::max(), high = -low;
+  for (const auto & q : x)
+  {
+    low = std::min(low, q[2]);
+    high = std::max(high, q[2]);
+  }
+  itk::IdentifierType pushed = 0;
+  double              best = std::numeric_limits<double>::max();
+  for (itk::IdentifierType v = 0; v < x.size(); ++v)
+    if ((l.source->GetOutput()->GetSurfaceTag(v) & static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV)) &&
+        std::abs(x[v][2] - 0.5 * (low + high)) < best)
+    {
+      best = std::abs(x[v][2] - 0.5 * (low + high));
+      pushed = v;
+    }
+  double total = 0.0;
+  for (const auto & f : l.pressure)
+    total += f.GetNorm();
+  forces[pushed] = forces[pushed] * (100.0 * total / forces[pushed].GetNorm());
+  auto filter = FilterType::New();
+  filter->SetInput(l.source->GetOutput());
+  filter->SetFixedVertices(l.base);
+  filter->SetExternalForces(forces);
+  filter->SetMaximumNumberOfIterations(20000);
+  filter->SetConvergenceTolerance(1e-6);
+  filter->Update();
+  const auto * out = filter->GetOutput();
+  out->CheckTetrahedra();
+  double ratio = std::numeric_limits<double>::max();
+  for (const auto & t : out->GetTetrahedra())
+    ratio = std::min(ratio,
+                     itk::TetrahedronGeometry::SignedVolume(
+                       out->GetPoint(t[0]), out->GetPoint(t[1]), out->GetPoint(t[2]), out->GetPoint(t[3])) /
+                       itk::TetrahedronGeometry::SignedVolume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]));
+  std::cout << filter->GetNumberOfIterations() << " steps, " << filter->GetNumberOfBacktrackedSteps()
+            << " of them held back; smallest volume / rest volume " << ratio << std::endl;
+  EXPECT_FALSE(filter->GetReachedIterationLimit());
+  EXPECT_GE(ratio, 0.1 * (1.0 - 1e-9));
+  EXPECT_LT(ratio, 0.2); // at the floor
+  // Held at the floor from early on to the end.
+  EXPECT_GT(filter->GetNumberOfBacktrackedSteps(), filter->GetNumberOfIterations() / 2);
+}
+
 TEST(TensorMassDeformableMeshFilter, InvalidMaterialsAndMeshesAreErrors)
 {
   const auto l = Load(0.002);

@@ -233,6 +233,9 @@ public:
   itkGetConstMacro(FinalExtentScale, double);
   itkSetMacro(MaximumNumberOfIterations, unsigned int);
   itkGetConstMacro(MaximumNumberOfIterations, unsigned int);
+  /** Converged: the mean vertex motion per step (mm) below this, measured over the ConvergenceWindow, in a step
+   * that is not among the first 3 after a start from rest (unless the window reaches back before a quench) and that
+   * held back at most 5 % of the vertices (default 1e-3). */
   itkSetMacro(ConvergenceTolerance, double);
   itkGetConstMacro(ConvergenceTolerance, double);
   /** Steps over which the mean motion per step is measured for convergence, as net motion (default 1: each

@@ -443,7 +443,8 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     trialVolume(problem.Tetrahedra.size());
   std::vector<char>    marked(n, 0);
   unsigned int         consecutive = 0;
-  long                 fromRest = -1;     // the last step that started from rest (the start, a quench, a rest update)
+  long                 fromRest = -1;     // the last step that started from rest (the start, a rest update)
+  long                 quenched = -1;     // the last step the quench restarted from rest
   unsigned int         sinceSnapshot = 0; // steps since the positions were last kept for the window
   std::vector<Vector3> snapshot = problem.X;
   const auto           measureRest = [&]() {
@@ -508,7 +509,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
         {
           next[v] = advance(v, Vector3::Zero());
         }
-        fromRest = step;
+        quenched = step;
         ++m_NumberOfQuenches;
       }
     }
@@ -617,8 +618,15 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       snapshot = problem.X;
       sinceSnapshot = 0;
     }
-    // A step from rest (the start, a quench, a rest-shape update) moves little whether or not the shape has settled.
-    if (settled && static_cast<long>(step) > fromRest + 3 && !held &&
+    // A step from rest (the start, a quench, a rest-shape update) moves little whether or not the shape has settled:
+    // the steps just after one do not show convergence. A window that reaches back before a quench does (its net
+    // motion includes the steps that overshot): a settled fit can quench every few steps, circling its minimum.
+    const long sinceQuench = static_cast<long>(step) - quenched;
+    const bool quenchMeasured =
+      quenched < 0 || sinceQuench > 3 || sinceQuench + 1 < static_cast<long>(m_ConvergenceWindow);
+    // A step that held back many vertices moved less than its forces ask; a few held at the collapse floor (which
+    // on a real heart can last the whole fit) leave the others' motion to measure convergence by.
+    if (settled && static_cast<long>(step) > fromRest + 3 && quenchMeasured && heldVertices <= crushedFraction * n &&
         (m_MaximumMotionTolerance <= 0.0 || motion < m_MaximumMotionTolerance))
     {
       if (m_RestShapeUpdatesDone == m_NumberOfRestShapeUpdates)
