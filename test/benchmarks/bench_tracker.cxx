@@ -57,8 +57,11 @@ ExactEjectionFraction(SourceType * source)
 }
 
 void
-SetCounters(benchmark::State & state, unsigned int frames, const SequenceType * sequence, double ef, double exact)
+SetCounters(benchmark::State & state, unsigned int frames, const SequenceType * sequence, double ef, double exact,
+            unsigned long steps)
 {
+  // The work done, which the time follows: steps of the local fits (all passes and rest-shape updates).
+  state.counters["fit_steps"] = static_cast<double>(steps);
   state.counters["seconds_per_frame"] = benchmark::Counter(
     static_cast<double>(frames), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["sequence_MB_buffered"] = sequence->GetBufferedRegion().GetNumberOfPixels() * sizeof(float) / 1e6;
@@ -70,6 +73,7 @@ BM_Tracker_Module(benchmark::State & state)
 {
   const auto                 frames = static_cast<unsigned int>(state.range(0));
   double                     ef = 0.0, exact = 0.0;
+  unsigned long              steps = 0;
   SequenceType::ConstPointer sequence;
   for (auto _ : state)
   {
@@ -89,9 +93,12 @@ BM_Tracker_Module(benchmark::State & state)
     ef = analyzer->GetSummary().Closed.EjectionFraction;
     exact = ExactEjectionFraction(source);
     sequence = source->GetOutput();
+    steps = 0;
+    for (const auto n : analyzer->GetModifiableTracker()->GetIterationsPerFrame())
+      steps += n;
     state.ResumeTiming();
   }
-  SetCounters(state, frames, sequence, ef, exact);
+  SetCounters(state, frames, sequence, ef, exact, steps);
 }
 
 // Baseline: every frame fitted on its own from the generic model, with the tracker's own (identically
@@ -101,6 +108,7 @@ BM_Tracker_IndependentFits(benchmark::State & state)
 {
   const auto                 frames = static_cast<unsigned int>(state.range(0));
   double                     ef = 0.0, exact = 0.0;
+  unsigned long              steps = 0;
   SequenceType::ConstPointer sequence;
   for (auto _ : state)
   {
@@ -118,6 +126,7 @@ BM_Tracker_IndependentFits(benchmark::State & state)
     auto * deform = tracker->GetModifiableDeformableFilter();
     state.ResumeTiming();
     std::vector<double> volumes;
+    steps = 0;
     for (unsigned int t = 0; t < frames; ++t)
     {
       auto         frame = itk::SequenceFrameExtractor<SequenceType>::Extract(source->GetOutput(), t);
@@ -131,6 +140,7 @@ BM_Tracker_IndependentFits(benchmark::State & state)
       deform->SetImage(frame);
       deform->SetBasePlane(plane.Point, plane.Normal);
       deform->Update();
+      steps += deform->GetNumberOfIterations();
       const itk::TetrahedralMeshTopology topology(deform->GetOutput());
       volumes.push_back(itk::VentricularFunction::CavityVolume(deform->GetOutput(), topology));
     }
@@ -140,7 +150,7 @@ BM_Tracker_IndependentFits(benchmark::State & state)
     sequence = source->GetOutput();
     state.ResumeTiming();
   }
-  SetCounters(state, frames, sequence, ef, exact);
+  SetCounters(state, frames, sequence, ef, exact, steps);
 }
 } // namespace
 
