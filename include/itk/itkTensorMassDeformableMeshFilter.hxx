@@ -524,7 +524,6 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     }
     SizeValueType worst = 0;
     double        worstVolume = 0.0;
-    bool          held = false;
     for (unsigned int attempt = 0;; ++attempt)
     {
       std::fill(marked.begin(), marked.end(), 0);
@@ -548,7 +547,6 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
       {
         break;
       }
-      held = true;
       for (SizeValueType v = 0; v < n; ++v)
       {
         if (marked[v])
@@ -572,7 +570,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
                                               << ") with its vertices held; lower ExternalWeight or TimeStep");
       }
     }
-    if (held)
+    if (heldVertices > 0)
     {
       ++m_NumberOfBacktrackedSteps;
     }
@@ -622,8 +620,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     // the steps just after one do not show convergence. A window that reaches back before a quench does (its net
     // motion includes the steps that overshot): a settled fit can quench every few steps, circling its minimum.
     const long sinceQuench = static_cast<long>(step) - quenched;
-    const bool quenchMeasured =
-      quenched < 0 || sinceQuench > 3 || sinceQuench + 1 < static_cast<long>(m_ConvergenceWindow);
+    const bool quenchMeasured = sinceQuench > 3 || sinceQuench + 1 < static_cast<long>(m_ConvergenceWindow);
     // A step that held back many vertices moved less than its forces ask; a few held at the collapse floor (which
     // on a real heart can last the whole fit) leave the others' motion to measure convergence by.
     if (settled && static_cast<long>(step) > fromRest + 3 && quenchMeasured && heldVertices <= crushedFraction * n &&
