@@ -148,10 +148,7 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
   EXPECT_EQ(!analyzer->GetModifiableTracker()->GetFramesFittedInSubSteps().empty(), c.SubSteps);
   // The fits settle: each stops by convergence, not at its cap (on bFFE 5 of 29 did while a fit circling its
   // minimum, quenched every 4 steps, was never taken for converged).
-  unsigned int atCap = 0;
-  for (const auto & warning : analyzer->GetWarnings())
-    atCap += warning.find("stopped at its iteration cap") != std::string::npos;
-  EXPECT_LE(atCap, c.FitsAtCap);
+  EXPECT_LE(analyzer->GetModifiableTracker()->GetFramesAtIterationCap().size(), c.FitsAtCap);
   // End-systolic strain per AHA segment against the exact strain.
   const unsigned int es = s.Closed.EndSystolicFrame;
   const auto         exactStrain =

@@ -126,6 +126,19 @@ CentredBlock()
   return b;
 }
 
+// The smallest ratio of a tetrahedron's volume in the model to its volume at the rest positions.
+double
+SmallestVolumeRatio(const ModelType * model, const std::vector<ModelType::PointType> & rest)
+{
+  double ratio = std::numeric_limits<double>::max();
+  for (const auto & t : model->GetTetrahedra())
+    ratio = std::min(ratio,
+                     itk::TetrahedronGeometry::SignedVolume(
+                       model->GetPoint(t[0]), model->GetPoint(t[1]), model->GetPoint(t[2]), model->GetPoint(t[3])) /
+                       itk::TetrahedronGeometry::SignedVolume(rest[t[0]], rest[t[1]], rest[t[2]], rest[t[3]]));
+  return ratio;
+}
+
 double
 MaxDifference(const ModelType * a, const ModelType * b)
 {
@@ -813,17 +826,9 @@ TEST(TensorMassDeformableMeshFilter, CollapseReferenceSetsTheBacktrackingFloor)
     if (withReference)
       filter->SetCollapseReferencePositions(reference);
     filter->Update();
-    const auto * out = filter->GetOutput();
-    out->CheckTetrahedra();
-    double ratio = std::numeric_limits<double>::max();
-    for (const auto & t : out->GetTetrahedra())
-      ratio =
-        std::min(ratio,
-                 itk::TetrahedronGeometry::SignedVolume(
-                   out->GetPoint(t[0]), out->GetPoint(t[1]), out->GetPoint(t[2]), out->GetPoint(t[3])) /
-                   itk::TetrahedronGeometry::SignedVolume(b.Rest[t[0]], b.Rest[t[1]], b.Rest[t[2]], b.Rest[t[3]]));
+    filter->GetOutput()->CheckTetrahedra();
     EXPECT_GT(filter->GetNumberOfBacktrackedSteps(), 0u);
-    return ratio;
+    return SmallestVolumeRatio(filter->GetOutput(), b.Rest);
   };
   const double plain = smallest(false), referenced = smallest(true);
   std::cout << "smallest volume / rest volume: " << plain << " (floor 0.1), with the reference " << referenced
@@ -882,14 +887,8 @@ TEST(TensorMassDeformableMeshFilter, ConvergesWithAFewVerticesHeldAtTheCollapseF
   filter->SetMaximumNumberOfIterations(20000);
   filter->SetConvergenceTolerance(1e-6);
   filter->Update();
-  const auto * out = filter->GetOutput();
-  out->CheckTetrahedra();
-  double ratio = std::numeric_limits<double>::max();
-  for (const auto & t : out->GetTetrahedra())
-    ratio = std::min(ratio,
-                     itk::TetrahedronGeometry::SignedVolume(
-                       out->GetPoint(t[0]), out->GetPoint(t[1]), out->GetPoint(t[2]), out->GetPoint(t[3])) /
-                       itk::TetrahedronGeometry::SignedVolume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]));
+  filter->GetOutput()->CheckTetrahedra();
+  const double ratio = SmallestVolumeRatio(filter->GetOutput(), x);
   std::cout << filter->GetNumberOfIterations() << " steps, " << filter->GetNumberOfBacktrackedSteps()
             << " of them held back; smallest volume / rest volume " << ratio << std::endl;
   EXPECT_FALSE(filter->GetReachedIterationLimit());
