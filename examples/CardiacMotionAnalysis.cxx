@@ -59,7 +59,8 @@ Usage(const char * name)
     << "INPUT is a cine MRI DICOM folder (short-axis stack, all phases) or a 4D image (x, y, slice, time: .nii,\n"
     << ".nii.gz, .mha). With no other option the program finds the LV, builds the generic model to its size,\n"
     << "fits the end-diastolic frame (affine ICP, then the tensor-mass model), tracks the cycle and quantifies.\n"
-    << "Writes into DIR: summary.json, volumes.csv, strain_aha.csv, models.pvd (+ one .vtu per frame),\n"
+    << "Writes into DIR: summary.json, volumes.csv, slices.csv (the cavity's section on every slice and\n"
+    << "frame), strain_aha.csv, models.pvd (+ one .vtu per frame),\n"
     << "overlays/ (contours on every slice at ED and ES), volume_curve.png and strain_bullseye.png (when\n"
     << "/usr/bin/python3 has matplotlib), and study.nii.gz when the input was DICOM.\n"
     << "Options:\n"
@@ -408,7 +409,7 @@ main(int argc, char * argv[])
               << " g, GLS " << s.GLS << " %, GCS " << s.GCS << " %, GRS " << s.GRS << " %\n";
     for (const auto & w : analyzer->GetWarnings())
       std::cerr << "warning: " << w << "\n";
-    std::cout << "written: " << outputDirectory << "/{summary.json,volumes.csv,strain_aha.csv,models.pvd}\n";
+    std::cout << "written: " << outputDirectory << "/{summary.json,volumes.csv,slices.csv,strain_aha.csv,models.pvd}\n";
   }
   catch (const itk::ExceptionObject & e)
   {

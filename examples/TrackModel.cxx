@@ -37,8 +37,9 @@ Usage(const char * name)
   std::cout << "Usage: " << name << " MODEL IMAGE4D --output-dir DIR [options]\n"
             << "MODEL is fitted to the start frame of IMAGE4D (a 4D image file or a cine DICOM folder), e.g. by\n"
             << "DeformModel. Writes DIR/models.pvd (+ one .vtu per frame, with strain and stress), DIR/volumes.csv\n"
-            << "(frame, time_ms, cavity_ml, myocardium_ml, imaged_cavity_ml) and DIR/strain_aha.csv (frame,\n"
-            << "segment, Err, Ecc, Ell), and prints EDV, ESV and EF.\n"
+            << "(frame, time_ms, cavity_ml, myocardium_ml, imaged_cavity_ml), DIR/slices.csv (frame, slice,\n"
+            << "section_mm2: the cavity's section by each slice's plane) and DIR/strain_aha.csv (frame, segment,\n"
+            << "Err, Ecc, Ell), and prints EDV, ESV and EF.\n"
             << "Options:\n"
             << "  --output-dir DIR   output folder (required)\n"
             << "  --start-frame N    the frame MODEL is fitted to (default: the end-diastolic frame found)\n"
@@ -128,7 +129,7 @@ main(int argc, char * argv[])
               << 100 * s.EjectionFraction << " %\n";
     for (const auto & w : analyzer->GetWarnings())
       std::cerr << "warning: " << w << "\n";
-    std::cout << "written: " << outputDirectory << "/{models.pvd,volumes.csv,strain_aha.csv}\n";
+    std::cout << "written: " << outputDirectory << "/{models.pvd,volumes.csv,slices.csv,strain_aha.csv}\n";
   }
   catch (const itk::ExceptionObject & e)
   {

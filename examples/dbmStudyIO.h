@@ -187,8 +187,10 @@ CheckWritten(const std::ostream & stream, const std::string & file)
     itkGenericExceptionMacro("cannot write " << file);
 }
 
-/** volumes.csv (frame, time_ms, cavity_ml, myocardium_ml, imaged_cavity_ml), strain_aha.csv (frame, segment,
- * Err, Ecc, Ell; segment "global" for the whole myocardium) and models.pvd with one .vtu per frame. */
+/** volumes.csv (frame, time_ms, cavity_ml, myocardium_ml, imaged_cavity_ml), slices.csv (frame, slice,
+ * section_mm2: the cavity's section by each slice's plane, what a contour on that slice encloses), strain_aha.csv
+ * (frame, segment, Err, Ecc, Ell; segment "global" for the whole myocardium) and models.pvd with one .vtu per
+ * frame. */
 inline void
 WriteAnalysis(const AnalyzerType * analyzer, const std::string & directory)
 {
@@ -201,6 +203,17 @@ WriteAnalysis(const AnalyzerType * analyzer, const std::string & directory)
     for (unsigned int t = 0; t < N; ++t)
       csv << t << "," << times[t] << "," << analyzer->GetCavityVolumes()[t] / 1000 << ","
           << analyzer->GetMyocardiumVolumes()[t] / 1000 << "," << analyzer->GetImagedCavityVolumes()[t] / 1000 << "\n";
+    CheckWritten(csv, file);
+  }
+  {
+    const std::string  file = directory + "/slices.csv";
+    std::ofstream      csv(file.c_str());
+    const unsigned int slices =
+      static_cast<unsigned int>(analyzer->GetSequence()->GetLargestPossibleRegion().GetSize(2));
+    csv << "frame,slice,section_mm2\n" << std::setprecision(8);
+    for (unsigned int t = 0; t < N; ++t)
+      for (unsigned int k = 0; k < slices; ++k)
+        csv << t << "," << k << "," << analyzer->SliceSectionArea(t, k) << "\n";
     CheckWritten(csv, file);
   }
   {

@@ -22,6 +22,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -86,6 +87,47 @@ ExactSegmentStrain(const itk::BiomechanicalModel * start, const itk::CardiacPhan
   return means;
 }
 
+// The phantom's exact LV cavity section by the plane of slice k (mm^2), by brute force: its tissue sampled on a
+// quarter-pixel grid of the slice, over the fitted model's extent in the slice and 10 pixels around.
+double
+ExactSectionArea(const dbm_tracking::SequenceType * sequence, const itk::CardiacPhantom * phantom, double phase,
+                 unsigned int k, const itk::BiomechanicalModel * model)
+{
+  double low[2] = { 1e300, 1e300 }, high[2] = { -1e300, -1e300 };
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    dbm_tracking::SequenceType::PointType p;
+    for (unsigned int i = 0; i < 3; ++i)
+      p[i] = model->GetPoint(v)[i];
+    p[3] = sequence->GetOrigin()[3];
+    itk::ContinuousIndex<double, 4> index;
+    sequence->TransformPhysicalPointToContinuousIndex(p, index);
+    for (unsigned int i = 0; i < 2; ++i)
+    {
+      low[i] = std::min(low[i], index[i] - 10.0);
+      high[i] = std::max(high[i], index[i] + 10.0);
+    }
+  }
+  const double step = 0.25;
+  unsigned int inside = 0;
+  for (double y = low[1]; y <= high[1]; y += step)
+    for (double x = low[0]; x <= high[0]; x += step)
+    {
+      itk::ContinuousIndex<double, 4> index;
+      index[0] = x;
+      index[1] = y;
+      index[2] = k;
+      index[3] = 0.0;
+      dbm_tracking::SequenceType::PointType p;
+      sequence->TransformContinuousIndexToPhysicalPoint(index, p);
+      itk::CardiacPhantom::PointType q;
+      for (unsigned int i = 0; i < 3; ++i)
+        q[i] = p[i];
+      inside += phantom->TissueAt(q, phase) == itk::CardiacPhantom::Tissue::LVCavity;
+    }
+  return inside * step * step * sequence->GetSpacing()[0] * sequence->GetSpacing()[1];
+}
+
 // Tolerances per modality: issue 15's targets where the method meets them (bFFE: EF 1 point, every frame's
 // volume 2 %, mean surface distance half a voxel), what it reaches otherwise, so that a regression fails.
 struct PhantomCase
@@ -99,6 +141,7 @@ struct PhantomCase
   double                     Closure;          // cycle-closure error, voxels
   bool                       SubSteps;         // whether a frame's base must be brought to its plane in sub-steps
   unsigned int               FitsAtCap;        // fits that may stop at their iteration cap instead of settling
+  double                     Section;          // relative, each slice's section inside the cavity at ED and ES
 };
 
 class CardiacMotionAnalyzerOnThePhantom : public ::testing::TestWithParam<PhantomCase>
@@ -149,9 +192,43 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
   // The fits settle: each stops by convergence, not at its cap (on bFFE 5 of 29 did while a fit circling its
   // minimum, quenched every 4 steps, was never taken for converged).
   EXPECT_LE(analyzer->GetModifiableTracker()->GetFramesAtIterationCap().size(), c.FitsAtCap);
-  // End-systolic strain per AHA segment against the exact strain.
+  // Each slice's section of the fitted cavity at ED and ES (what a contour on that slice encloses) against the
+  // phantom's exact section, on the slices inside the cavity (a neighbour on each side with cavity) where the
+  // section is at least half the largest. The apical and basal slices are printed, not bounded: the cavity's tip
+  // and its base cross them, which the thick slices do not resolve.
   const unsigned int es = s.Closed.EndSystolicFrame;
-  const auto         exactStrain =
+  double             worstSection = 0.0;
+  for (const unsigned int t : { s.Closed.EndDiastolicFrame, es })
+  {
+    const unsigned int slices = static_cast<unsigned int>(sequence->GetOutput()->GetLargestPossibleRegion().GetSize(2));
+    std::vector<double> exactSection(slices), section(slices);
+    for (unsigned int k = 0; k < slices; ++k)
+    {
+      section[k] = analyzer->SliceSectionArea(t, k);
+      exactSection[k] =
+        ExactSectionArea(sequence->GetOutput(), phantom, sequence->GetFramePhase(t), k, analyzer->GetModel(t));
+      std::cout << "  frame " << t << " slice " << k << ": section " << section[k] << " mm^2 (exact " << exactSection[k]
+                << ")" << std::endl;
+    }
+    const double largest = *std::max_element(exactSection.begin(), exactSection.end());
+    for (unsigned int k = 1; k + 1 < slices; ++k)
+    {
+      if (exactSection[k - 1] > 0.0 && exactSection[k + 1] > 0.0 && exactSection[k] >= 0.5 * largest)
+      {
+        worstSection = std::max(worstSection, std::abs(section[k] / exactSection[k] - 1.0));
+        EXPECT_NEAR(section[k] / exactSection[k], 1.0, c.Section) << "frame " << t << " slice " << k;
+      }
+    }
+  }
+  EXPECT_GT(worstSection, 0.0); // some slices were compared
+  const auto slices = sequence->GetOutput()->GetLargestPossibleRegion().GetSize(2);
+  EXPECT_NE(dbm_test::ExceptionText([&] {
+              analyzer->SliceSectionArea(es, static_cast<unsigned int>(slices));
+            }).find("slice " + std::to_string(slices) + " is beyond the sequence's " + std::to_string(slices)),
+            std::string::npos);
+  std::cout << "phantom: worst slice section error " << 100 * worstSection << " %" << std::endl;
+  // End-systolic strain per AHA segment against the exact strain.
+  const auto exactStrain =
     ExactSegmentStrain(analyzer->GetModel(s.Closed.EndDiastolicFrame), phantom, sequence->GetFramePhase(es));
   double worst[3] = { 0, 0, 0 };
   for (const auto & segment : analyzer->GetSegmentStrains(es))
@@ -185,9 +262,26 @@ INSTANTIATE_TEST_SUITE_P(
   // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.073, Ecc 0.053, Ell 0.067 (worst: the apical
   // cap, segment 17, whose 1 mm motion is below the voxel; segments 1-16 Ecc within 0.03), on black-blood 0.22,
   // 0.12, 0.18: bounds just above. Fits at their cap: bFFE none, black-blood 3.
-  ::testing::Values(
-    PhantomCase{ dbm_registration::Modality::BrightBlood, 1.0, 0.02, 0.5, { 0.09, 0.075, 0.10 }, 0.05, 2.0, false, 0 },
-    PhantomCase{ dbm_registration::Modality::BlackBlood, 5.0, 0.09, 1.75, { 0.25, 0.14, 0.20 }, 0.09, 3.0, true, 3 }),
+  ::testing::Values(PhantomCase{ dbm_registration::Modality::BrightBlood,
+                                 1.0,
+                                 0.02,
+                                 0.5,
+                                 { 0.09, 0.075, 0.10 },
+                                 0.05,
+                                 2.0,
+                                 false,
+                                 0,
+                                 0.05 },
+                    PhantomCase{ dbm_registration::Modality::BlackBlood,
+                                 5.0,
+                                 0.09,
+                                 1.75,
+                                 { 0.25, 0.14, 0.20 },
+                                 0.09,
+                                 3.0,
+                                 true,
+                                 3,
+                                 0.07 }),
   [](const ::testing::TestParamInfo<PhantomCase> & testCase) {
     return testCase.param.Modality == dbm_registration::Modality::BrightBlood ? std::string("bFFE")
                                                                               : std::string("blackblood");
@@ -375,6 +469,23 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
               << 100 * analyzer->GetSummary().Closed.EjectionFraction << " %, ED/ES frames "
               << analyzer->GetSummary().Closed.EndDiastolicFrame << "/"
               << analyzer->GetSummary().Closed.EndSystolicFrame << std::endl;
+    // Slice by slice (printed: where the cavity differs from the experts'), the fitted section against the area
+    // the expert's polygon encloses.
+    for (const auto & contour : patient.Endocardium)
+    {
+      double twice = 0.0;
+      for (size_t i = 0; i < contour.second.size(); ++i)
+      {
+        const auto & a = contour.second[i];
+        const auto & b = contour.second[(i + 1) % contour.second.size()];
+        twice += a[0] * b[1] - b[0] * a[1];
+      }
+      const double expert =
+        0.5 * std::abs(twice) * patient.Sequence->GetSpacing()[0] * patient.Sequence->GetSpacing()[1];
+      std::cout << "  phase " << contour.first.second << " slice " << contour.first.first << ": section "
+                << analyzer->SliceSectionArea(contour.first.second, contour.first.first) << " mm^2 (expert " << expert
+                << ")" << std::endl;
+    }
     EXPECT_NEAR(edv / patient.EndDiastolicVolume, 1.0, bound.volume) << bound.name;
     EXPECT_NEAR(esv / patient.EndSystolicVolume, 1.0, bound.volume) << bound.name;
     EXPECT_NEAR(ef, patient.EjectionFraction, bound.ef) << bound.name;

@@ -83,6 +83,7 @@ public:
     m_Sequence = sequence;
     this->Modified();
   }
+  itkGetConstObjectMacro(Sequence, SequenceType);
   itkSetEnumMacro(Modality, ModalityType);
   itkGetEnumMacro(Modality, ModalityType);
   /** Search distance of the local fit along the normals, mm (default 10; the ICP searches twice as far). */
@@ -192,7 +193,9 @@ public:
    * slice's plane, times the slice spacing (mm^3). */
   double
   DiscSummationVolume(unsigned int frame, const std::vector<unsigned int> & slices) const;
-  /** The cavity's section by the plane of slice k of the sequence (mm^2). */
+  /** The cavity's section by the plane of slice k of the sequence (mm^2): what an expert's contour on that slice
+   * encloses, for a slice-by-slice comparison (the program writes it per frame in slices.csv). A slice beyond the
+   * sequence's is an exception. */
   double
   SliceSectionArea(unsigned int frame, unsigned int slice) const;
   const std::vector<std::string> &

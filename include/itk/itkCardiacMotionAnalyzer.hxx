@@ -274,7 +274,12 @@ template <typename TSequence>
 double
 CardiacMotionAnalyzer<TSequence>::SliceSectionArea(unsigned int frame, unsigned int slice) const
 {
-  const ModelType * model = this->GetModel(frame);
+  const ModelType *  model = this->GetModel(frame);
+  const unsigned int slices = static_cast<unsigned int>(m_Sequence->GetLargestPossibleRegion().GetSize(2));
+  if (slice >= slices)
+  {
+    itkExceptionMacro("slice " << slice << " is beyond the sequence's " << slices << " slices");
+  }
   Point<double, 3>  point;
   Vector<double, 3> normal;
   this->SlicePlane(slice, point, normal);
@@ -286,16 +291,10 @@ double
 CardiacMotionAnalyzer<TSequence>::DiscSummationVolume(unsigned int                      frame,
                                                       const std::vector<unsigned int> & slices) const
 {
-  const ModelType *             model = this->GetModel(frame);
-  const TetrahedralMeshTopology topology(model);
-  const auto                    surface = VentricularFunction::ClosedCavitySurface(model, topology);
-  double                        volume = 0.0;
+  double volume = 0.0;
   for (const unsigned int k : slices)
   {
-    Point<double, 3>  point;
-    Vector<double, 3> normal;
-    this->SlicePlane(k, point, normal);
-    volume += VentricularFunction::SectionArea(surface, point, normal) * m_Sequence->GetSpacing()[2];
+    volume += this->SliceSectionArea(frame, k) * m_Sequence->GetSpacing()[2];
   }
   return volume;
 }

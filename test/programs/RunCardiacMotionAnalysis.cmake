@@ -6,7 +6,7 @@ execute_process(COMMAND "${PROGRAM}" --phantom bffe --output-dir "${WORK_DIR}" R
 if(NOT rv EQUAL 0)
   message(FATAL_ERROR "CardiacMotionAnalysis failed (${rv}):\n${progress}")
 endif()
-foreach(f summary.json volumes.csv strain_aha.csv models.pvd models_0000.vtu models_0014.vtu
+foreach(f summary.json volumes.csv slices.csv strain_aha.csv models.pvd models_0000.vtu models_0014.vtu
           overlays/ED_frame00_slice09.png)
   if(NOT EXISTS "${WORK_DIR}/${f}")
     message(FATAL_ERROR "CardiacMotionAnalysis did not write ${f}")
@@ -21,6 +21,15 @@ file(STRINGS "${WORK_DIR}/volumes.csv" volumes)
 list(LENGTH volumes n)
 if(NOT n EQUAL lines)
   message(FATAL_ERROR "volumes.csv has ${n} lines, expected ${lines}")
+endif()
+# slices.csv: one row per frame and slice (the slices counted by the ED overlays, one per slice).
+file(GLOB overlays "${WORK_DIR}/overlays/ED_*.png")
+list(LENGTH overlays slices)
+math(EXPR lines "${frames} * ${slices} + 1")
+file(STRINGS "${WORK_DIR}/slices.csv" sections)
+list(LENGTH sections n)
+if(NOT n EQUAL lines)
+  message(FATAL_ERROR "slices.csv has ${n} lines, expected ${lines} (${frames} frames, ${slices} slices)")
 endif()
 # |ef - exact| < 1 without floating point in CMake: compare in hundredths.
 foreach(v ef exact)
