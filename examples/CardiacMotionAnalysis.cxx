@@ -316,6 +316,14 @@ main(int argc, char * argv[])
         text << "]";
         return text.str();
       };
+      // Disc summation over every slice, as contoured volumes are measured (the fitted cavity's sections).
+      std::vector<unsigned int> slices(size[2]);
+      for (unsigned int k = 0; k < size[2]; ++k)
+        slices[k] = k;
+      std::vector<double> discVolumes(N);
+      for (unsigned int t = 0; t < N; ++t)
+        discVolumes[t] = analyzer->DiscSummationVolume(t, slices);
+      const auto  disc = itk::VentricularFunction::SummarizeVolumeCurve(discVolumes);
       std::string quotedInput;
       for (const char c : inputDescription)
       {
@@ -339,6 +347,9 @@ main(int argc, char * argv[])
            << "  \"imaged_slab\": {\"EDV_ml\": " << s.Imaged.EndDiastolicVolume / 1000
            << ", \"ESV_ml\": " << s.Imaged.EndSystolicVolume / 1000
            << ", \"EF_percent\": " << 100 * s.Imaged.EjectionFraction << "},\n"
+           << "  \"disc_summation\": {\"EDV_ml\": " << disc.EndDiastolicVolume / 1000
+           << ", \"ESV_ml\": " << disc.EndSystolicVolume / 1000 << ", \"EF_percent\": " << 100 * disc.EjectionFraction
+           << ", \"ED_frame\": " << disc.EndDiastolicFrame << ", \"ES_frame\": " << disc.EndSystolicFrame << "},\n"
            << "  \"cycle_closure_error_mm\": " << tracker->GetCycleClosureError() << ",\n";
       if (!phantomPreset.empty())
         json << "  \"phantom_exact\": {\"EDV_ml\": " << exact.EndDiastolicVolume / 1000

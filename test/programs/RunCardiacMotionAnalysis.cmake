@@ -16,6 +16,7 @@ file(READ "${WORK_DIR}/summary.json" summary)
 string(JSON ef GET "${summary}" EF_percent)
 string(JSON exact GET "${summary}" phantom_exact EF_percent)
 string(JSON frames GET "${summary}" frames)
+string(JSON discEf GET "${summary}" disc_summation EF_percent) # fails when the key is missing
 math(EXPR lines "${frames} + 1")
 file(STRINGS "${WORK_DIR}/volumes.csv" volumes)
 list(LENGTH volumes n)
