@@ -206,14 +206,15 @@ WriteAnalysis(const AnalyzerType * analyzer, const std::string & directory)
     CheckWritten(csv, file);
   }
   {
-    const std::string  file = directory + "/slices.csv";
-    std::ofstream      csv(file.c_str());
-    const unsigned int slices =
-      static_cast<unsigned int>(analyzer->GetSequence()->GetLargestPossibleRegion().GetSize(2));
+    const std::string file = directory + "/slices.csv";
+    std::ofstream     csv(file.c_str());
     csv << "frame,slice,section_mm2\n" << std::setprecision(8);
     for (unsigned int t = 0; t < N; ++t)
-      for (unsigned int k = 0; k < slices; ++k)
-        csv << t << "," << k << "," << analyzer->SliceSectionArea(t, k) << "\n";
+    {
+      const auto areas = analyzer->SliceSectionAreas(t);
+      for (size_t k = 0; k < areas.size(); ++k)
+        csv << t << "," << k << "," << areas[k] << "\n";
+    }
     CheckWritten(csv, file);
   }
   {

@@ -197,34 +197,41 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
   // section is at least half the largest. The apical and basal slices are printed, not bounded: the cavity's tip
   // and its base cross them, which the thick slices do not resolve.
   const unsigned int es = s.Closed.EndSystolicFrame;
+  const unsigned int slices = static_cast<unsigned int>(sequence->GetOutput()->GetLargestPossibleRegion().GetSize(2));
   double             worstSection = 0.0;
+  unsigned int       compared = 0;
   for (const unsigned int t : { s.Closed.EndDiastolicFrame, es })
   {
-    const unsigned int slices = static_cast<unsigned int>(sequence->GetOutput()->GetLargestPossibleRegion().GetSize(2));
-    std::vector<double> exactSection(slices), section(slices);
+    const auto section = analyzer->SliceSectionAreas(t);
+    ASSERT_EQ(section.size(), slices);
+    std::vector<double> exactSection(slices);
     for (unsigned int k = 0; k < slices; ++k)
     {
-      section[k] = analyzer->SliceSectionArea(t, k);
       exactSection[k] =
         ExactSectionArea(sequence->GetOutput(), phantom, sequence->GetFramePhase(t), k, analyzer->GetModel(t));
       std::cout << "  frame " << t << " slice " << k << ": section " << section[k] << " mm^2 (exact " << exactSection[k]
                 << ")" << std::endl;
     }
-    const double largest = *std::max_element(exactSection.begin(), exactSection.end());
+    const auto largest = std::max_element(exactSection.begin(), exactSection.end());
+    // The one-slice accessor gives the same section.
+    EXPECT_EQ(analyzer->SliceSectionArea(t, static_cast<unsigned int>(largest - exactSection.begin())),
+              section[largest - exactSection.begin()]);
     for (unsigned int k = 1; k + 1 < slices; ++k)
     {
-      if (exactSection[k - 1] > 0.0 && exactSection[k + 1] > 0.0 && exactSection[k] >= 0.5 * largest)
+      if (exactSection[k - 1] > 0.0 && exactSection[k + 1] > 0.0 && exactSection[k] >= 0.5 * *largest)
       {
+        ++compared;
         worstSection = std::max(worstSection, std::abs(section[k] / exactSection[k] - 1.0));
         EXPECT_NEAR(section[k] / exactSection[k], 1.0, c.Section) << "frame " << t << " slice " << k;
       }
     }
   }
-  EXPECT_GT(worstSection, 0.0); // some slices were compared
-  const auto slices = sequence->GetOutput()->GetLargestPossibleRegion().GetSize(2);
+  EXPECT_GE(compared, 8u); // the middle of the cavity at both frames
+  const std::string beyond = "slice " + std::to_string(slices) + " is beyond the sequence's " + std::to_string(slices);
+  EXPECT_NE(dbm_test::ExceptionText([&] { analyzer->SliceSectionArea(es, slices); }).find(beyond), std::string::npos);
   EXPECT_NE(dbm_test::ExceptionText([&] {
-              analyzer->SliceSectionArea(es, static_cast<unsigned int>(slices));
-            }).find("slice " + std::to_string(slices) + " is beyond the sequence's " + std::to_string(slices)),
+              analyzer->DiscSummationVolume(es, { 0, slices });
+            }).find(beyond),
             std::string::npos);
   std::cout << "phantom: worst slice section error " << 100 * worstSection << " %" << std::endl;
   // End-systolic strain per AHA segment against the exact strain.
@@ -473,15 +480,8 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
     // the expert's polygon encloses.
     for (const auto & contour : patient.Endocardium)
     {
-      double twice = 0.0;
-      for (size_t i = 0; i < contour.second.size(); ++i)
-      {
-        const auto & a = contour.second[i];
-        const auto & b = contour.second[(i + 1) % contour.second.size()];
-        twice += a[0] * b[1] - b[0] * a[1];
-      }
-      const double expert =
-        0.5 * std::abs(twice) * patient.Sequence->GetSpacing()[0] * patient.Sequence->GetSpacing()[1];
+      const double expert = dbm_sunnybrook::AreaAndCentroid(contour.second)[0] * patient.Sequence->GetSpacing()[0] *
+                            patient.Sequence->GetSpacing()[1];
       std::cout << "  phase " << contour.first.second << " slice " << contour.first.first << ": section "
                 << analyzer->SliceSectionArea(contour.first.second, contour.first.first) << " mm^2 (expert " << expert
                 << ")" << std::endl;

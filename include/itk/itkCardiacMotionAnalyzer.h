@@ -83,7 +83,6 @@ public:
     m_Sequence = sequence;
     this->Modified();
   }
-  itkGetConstObjectMacro(Sequence, SequenceType);
   itkSetEnumMacro(Modality, ModalityType);
   itkGetEnumMacro(Modality, ModalityType);
   /** Search distance of the local fit along the normals, mm (default 10; the ICP searches twice as far). */
@@ -194,10 +193,12 @@ public:
   double
   DiscSummationVolume(unsigned int frame, const std::vector<unsigned int> & slices) const;
   /** The cavity's section by the plane of slice k of the sequence (mm^2): what an expert's contour on that slice
-   * encloses, for a slice-by-slice comparison (the program writes it per frame in slices.csv). A slice beyond the
-   * sequence's is an exception. */
+   * encloses, for a slice-by-slice comparison. A slice beyond the sequence's is an exception. */
   double
   SliceSectionArea(unsigned int frame, unsigned int slice) const;
+  /** The sections by every slice of the sequence, in slice order (the program writes them in slices.csv). */
+  std::vector<double>
+  SliceSectionAreas(unsigned int frame) const;
   const std::vector<std::string> &
   GetWarnings() const
   {
@@ -213,6 +214,8 @@ protected:
 private:
   void
   SlicePlane(unsigned int slice, Point<double, 3> & point, Vector<double, 3> & normal) const;
+  void
+  CheckSlice(unsigned int slice) const;
 
   typename SequenceType::ConstPointer     m_Sequence;
   ModalityType                            m_Modality{ ModalityType::BrightBloodMR };

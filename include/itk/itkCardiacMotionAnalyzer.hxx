@@ -271,19 +271,39 @@ CardiacMotionAnalyzer<TSequence>::GetGlobalStrain(unsigned int frame) const -> c
 }
 
 template <typename TSequence>
-double
-CardiacMotionAnalyzer<TSequence>::SliceSectionArea(unsigned int frame, unsigned int slice) const
+void
+CardiacMotionAnalyzer<TSequence>::CheckSlice(unsigned int slice) const
 {
-  const ModelType *  model = this->GetModel(frame);
-  const unsigned int slices = static_cast<unsigned int>(m_Sequence->GetLargestPossibleRegion().GetSize(2));
+  const auto slices = m_Sequence->GetLargestPossibleRegion().GetSize(2);
   if (slice >= slices)
   {
     itkExceptionMacro("slice " << slice << " is beyond the sequence's " << slices << " slices");
   }
-  Point<double, 3>  point;
-  Vector<double, 3> normal;
-  this->SlicePlane(slice, point, normal);
-  return VentricularFunction::CavitySectionArea(model, TetrahedralMeshTopology(model), point, normal);
+}
+
+template <typename TSequence>
+std::vector<double>
+CardiacMotionAnalyzer<TSequence>::SliceSectionAreas(unsigned int frame) const
+{
+  const ModelType *   model = this->GetModel(frame);
+  const auto          surface = VentricularFunction::ClosedCavitySurface(model, TetrahedralMeshTopology(model));
+  std::vector<double> areas(m_Sequence->GetLargestPossibleRegion().GetSize(2));
+  for (unsigned int k = 0; k < areas.size(); ++k)
+  {
+    Point<double, 3>  point;
+    Vector<double, 3> normal;
+    this->SlicePlane(k, point, normal);
+    areas[k] = VentricularFunction::SectionArea(surface, point, normal);
+  }
+  return areas;
+}
+
+template <typename TSequence>
+double
+CardiacMotionAnalyzer<TSequence>::SliceSectionArea(unsigned int frame, unsigned int slice) const
+{
+  this->CheckSlice(slice);
+  return this->SliceSectionAreas(frame)[slice];
 }
 
 template <typename TSequence>
@@ -291,10 +311,12 @@ double
 CardiacMotionAnalyzer<TSequence>::DiscSummationVolume(unsigned int                      frame,
                                                       const std::vector<unsigned int> & slices) const
 {
-  double volume = 0.0;
+  const auto areas = this->SliceSectionAreas(frame);
+  double     volume = 0.0;
   for (const unsigned int k : slices)
   {
-    volume += this->SliceSectionArea(frame, k) * m_Sequence->GetSpacing()[2];
+    this->CheckSlice(k);
+    volume += areas[k] * m_Sequence->GetSpacing()[2];
   }
   return volume;
 }
