@@ -17,8 +17,11 @@
  *=========================================================================*/
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTetrahedronGeometry.h"
+#include "itkNumericTraits.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace itk
 {
@@ -208,6 +211,146 @@ TetrahedralMeshTopology::ComputeVertexNormals(const std::vector<PointType> & pos
     }
   }
   return normals;
+}
+
+std::vector<TetrahedralMeshTopology::WallCrossing>
+TetrahedralMeshTopology::ComputeWallCrossings(const std::vector<IdType> &     vertices,
+                                              const std::vector<PointType> &  positions,
+                                              const std::vector<VectorType> & normals, double maxDistance) const
+{
+  if (positions.size() != m_NumberOfPoints || normals.size() != m_NumberOfPoints)
+  {
+    itkGenericExceptionMacro("ComputeWallCrossings: " << positions.size() << " positions and " << normals.size()
+                                                      << " normals given for a mesh of " << m_NumberOfPoints
+                                                      << " vertices");
+  }
+  if (!(maxDistance >= 0.0) || !std::isfinite(maxDistance))
+  {
+    itkGenericExceptionMacro("ComputeWallCrossings: the distance to search, "
+                             << maxDistance << " mm, must be finite and non-negative");
+  }
+  std::vector<WallCrossing> crossings(vertices.size());
+  if (m_BoundaryTriangles.empty() || vertices.empty() || !(maxDistance > 0.0))
+  {
+    return crossings;
+  }
+  // The boundary triangles binned in a uniform grid of cells about a quarter of the reach wide (at most 64 per
+  // axis), so that each ray tests only the triangles near its segment.
+  double low[3], high[3];
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    low[d] = std::numeric_limits<double>::max();
+    high[d] = std::numeric_limits<double>::lowest();
+  }
+  for (const auto & tri : m_BoundaryTriangles)
+  {
+    for (const IdType v : tri)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        low[d] = std::min(low[d], positions[v][d]);
+        high[d] = std::max(high[d], positions[v][d]);
+      }
+    }
+  }
+  double cell = 0.25 * maxDistance;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    cell = std::max(cell, (high[d] - low[d]) / 64.0);
+  }
+  int cells[3];
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    cells[d] = std::max(1, static_cast<int>(std::ceil((high[d] - low[d]) / cell)));
+  }
+  const auto cellOf = [&](double x, unsigned int d) {
+    return std::max(0, std::min(cells[d] - 1, static_cast<int>(std::floor((x - low[d]) / cell))));
+  };
+  std::vector<std::vector<SizeValueType>> bins(static_cast<size_t>(cells[0]) * cells[1] * cells[2]);
+  for (SizeValueType t = 0; t < m_BoundaryTriangles.size(); ++t)
+  {
+    int from[3], to[3];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      double a = std::numeric_limits<double>::max(), b = std::numeric_limits<double>::lowest();
+      for (const IdType v : m_BoundaryTriangles[t])
+      {
+        a = std::min(a, positions[v][d]);
+        b = std::max(b, positions[v][d]);
+      }
+      from[d] = cellOf(a, d);
+      to[d] = cellOf(b, d);
+    }
+    for (int k = from[2]; k <= to[2]; ++k)
+      for (int j = from[1]; j <= to[1]; ++j)
+        for (int i = from[0]; i <= to[0]; ++i)
+        {
+          bins[(static_cast<size_t>(k) * cells[1] + j) * cells[0] + i].push_back(t);
+        }
+  }
+  std::vector<SizeValueType> stamp(m_BoundaryTriangles.size(), NumericTraits<SizeValueType>::max());
+  for (SizeValueType s = 0; s < vertices.size(); ++s)
+  {
+    const IdType      v = vertices[s];
+    const VectorType  direction = -normals[v];
+    const PointType & origin = positions[v];
+    if (direction.GetSquaredNorm() == 0.0)
+    {
+      continue;
+    }
+    int from[3], to[3];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const double a = origin[d], b = origin[d] + maxDistance * direction[d];
+      from[d] = cellOf(std::min(a, b), d);
+      to[d] = cellOf(std::max(a, b), d);
+    }
+    WallCrossing & crossing = crossings[s];
+    double         nearest = maxDistance;
+    for (int k = from[2]; k <= to[2]; ++k)
+      for (int j = from[1]; j <= to[1]; ++j)
+        for (int i = from[0]; i <= to[0]; ++i)
+        {
+          for (const SizeValueType t : bins[(static_cast<size_t>(k) * cells[1] + j) * cells[0] + i])
+          {
+            const auto & tri = m_BoundaryTriangles[t];
+            if (stamp[t] == s || tri[0] == v || tri[1] == v || tri[2] == v)
+            {
+              continue;
+            }
+            stamp[t] = s;
+            // Moller-Trumbore: origin + distance * direction = (1 - u - w) a + u b + w c.
+            const VectorType e1 = positions[tri[1]] - positions[tri[0]];
+            const VectorType e2 = positions[tri[2]] - positions[tri[0]];
+            const VectorType p = TetrahedronGeometry::Cross(direction, e2);
+            const double     det = e1 * p;
+            if (std::abs(det) < 1e-12 * e1.GetSquaredNorm() * e2.GetNorm())
+            {
+              continue; // the ray runs along the triangle's plane
+            }
+            const VectorType q = origin - positions[tri[0]];
+            const double     u = (q * p) / det;
+            const VectorType r = TetrahedronGeometry::Cross(q, e1);
+            const double     w = (direction * r) / det;
+            const double     distance = (e2 * r) / det;
+            // A ray through an edge or a vertex of the surface hits its triangles at the rounding's mercy: a small
+            // tolerance keeps the hit on one of them.
+            constexpr double tolerance = 1e-9;
+            if (u < -tolerance || w < -tolerance || u + w > 1.0 + tolerance || !(distance > 0.0) || distance >= nearest)
+            {
+              continue;
+            }
+            nearest = distance;
+            crossing.Found = true;
+            crossing.Triangle = tri;
+            crossing.Weights[0] = 1.0 - u - w;
+            crossing.Weights[1] = u;
+            crossing.Weights[2] = w;
+            crossing.Distance = distance;
+          }
+        }
+  }
+  return crossings;
 }
 
 } // end namespace itk

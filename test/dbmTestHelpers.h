@@ -109,6 +109,20 @@ CubeBlock(unsigned int n, double h, bool fiveTets, double shift = 0.0)
   return model;
 }
 
+/** A slab 30 x 30 mm wide and 6 mm thick (z from -3 to 3), centred at 0: CubeBlock(6, 5) flattened along z. */
+inline ModelType::Pointer
+Slab()
+{
+  auto model = CubeBlock(6, 5.0, false, -15.0);
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    auto p = model->GetPoint(v);
+    p[2] *= 0.2;
+    model->SetPoint(v, p);
+  }
+  return model;
+}
+
 /** A scratch file path in the test's working directory. */
 inline std::string
 ScratchPath(const std::string & name)

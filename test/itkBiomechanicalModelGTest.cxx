@@ -17,6 +17,7 @@
  *=========================================================================*/
 #include "dbmTestHelpers.h"
 #include "itkBiomechanicalModel.h"
+#include "itkLeftVentricleModelSource.h"
 #include "itkTetrahedralMeshTopology.h"
 #include "itkTriangleCell.h"
 #include "itkTetrahedronGeometry.h"
@@ -177,6 +178,103 @@ TEST(TetrahedralMeshTopology, TwoCubesShareAnInteriorFace)
   const itk::TetrahedralMeshTopology topology(model);
   EXPECT_EQ(topology.GetBoundaryTriangles().size(), 20u);
   EXPECT_EQ(topology.GetSurfaceVertices().size(), 12u);
+}
+
+TEST(TetrahedralMeshTopology, WallCrossingsAgainstTheSlabAndABruteForceSearch)
+{
+  // A slab 6 mm thick (z from -3 to 3): from the inner vertices of the lower face the ray along -n = +z leaves at
+  // the upper face, 6 mm away, straight above.
+  auto                               slab = dbm_test::Slab();
+  const itk::TetrahedralMeshTopology slabTopology(slab);
+  const auto                         positions = itk::TetrahedralMeshTopology::GetPositions(slab);
+  const auto                         normals = slabTopology.ComputeVertexNormals(positions);
+  std::vector<itk::IdentifierType>   lower;
+  for (const auto v : slabTopology.GetSurfaceVertices())
+  {
+    if (positions[v][2] < -2.9 && std::abs(positions[v][0]) < 14.0 && std::abs(positions[v][1]) < 14.0)
+    {
+      lower.push_back(v);
+    }
+  }
+  ASSERT_EQ(lower.size(), 25u);
+  const auto crossings = slabTopology.ComputeWallCrossings(lower, positions, normals, 10.0);
+  for (size_t i = 0; i < lower.size(); ++i)
+  {
+    ASSERT_TRUE(crossings[i].Found) << "vertex " << lower[i];
+    EXPECT_NEAR(crossings[i].Distance, 6.0, 1e-9);
+    itk::Vector<double, 3> q;
+    q.Fill(0.0);
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      q += positions[crossings[i].Triangle[k]].GetVectorFromOrigin() * crossings[i].Weights[k];
+    }
+    auto above = positions[lower[i]];
+    above[2] = 3.0;
+    EXPECT_NEAR((q - above.GetVectorFromOrigin()).GetNorm(), 0.0, 1e-9);
+  }
+  // Beyond reach: not found.
+  for (const auto & c : slabTopology.ComputeWallCrossings(lower, positions, normals, 5.9))
+  {
+    EXPECT_FALSE(c.Found);
+  }
+  // The generic model (curved, two surfaces and a base): the binned search against every boundary triangle.
+  auto source = itk::LeftVentricleModelSource::New();
+  source->Update();
+  const auto *                       model = source->GetOutput();
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         x = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                         n = topology.ComputeVertexNormals(x);
+  const auto &                       vertices = topology.GetSurfaceVertices();
+  const double                       reach = 20.0;
+  const auto                         binned = topology.ComputeWallCrossings(vertices, x, n, reach);
+  unsigned int                       found = 0;
+  for (size_t i = 0; i < vertices.size(); ++i)
+  {
+    const auto v = vertices[i];
+    double     nearest = reach;
+    bool       hit = false;
+    for (const auto & tri : topology.GetBoundaryTriangles())
+    {
+      if (tri[0] == v || tri[1] == v || tri[2] == v)
+        continue;
+      // The crossing of the ray x + t d with the triangle's plane, then inside-ness from the signed areas.
+      const auto   d = -n[v];
+      const auto   e = TetrahedronGeometry::Cross(x[tri[1]] - x[tri[0]], x[tri[2]] - x[tri[0]]);
+      const double along = e * d;
+      if (std::abs(along) < 1e-12)
+        continue;
+      const double t = (e * (x[tri[0]] - x[v])) / along;
+      if (!(t > 0.0) || t >= nearest)
+        continue;
+      const auto q = x[v] + d * t;
+      bool       inside = true;
+      for (unsigned int k = 0; k < 3; ++k)
+        inside = inside && TetrahedronGeometry::Cross(x[tri[(k + 1) % 3]] - x[tri[k]], q - x[tri[k]]) * e >=
+                             -1e-6 * e.GetSquaredNorm();
+      if (inside)
+      {
+        nearest = t;
+        hit = true;
+      }
+    }
+    ASSERT_EQ(binned[i].Found, hit) << "vertex " << v;
+    if (hit)
+    {
+      EXPECT_NEAR(binned[i].Distance, nearest, 1e-9) << "vertex " << v;
+      ++found;
+    }
+  }
+  std::cout << found << " of " << vertices.size() << " surface vertices cross the wall within " << reach << " mm"
+            << std::endl;
+  EXPECT_GT(found, vertices.size() / 2);
+  // Bad input is named.
+  EXPECT_NE(dbm_test::ExceptionText([&] {
+              topology.ComputeWallCrossings(vertices, positions, n, reach);
+            }).find("positions and"),
+            std::string::npos);
+  EXPECT_NE(
+    dbm_test::ExceptionText([&] { topology.ComputeWallCrossings(vertices, x, n, -1.0); }).find("-1 mm, must be finite"),
+    std::string::npos);
 }
 
 TEST(BiomechanicalModel, CheckTetrahedraNamesTheBadTetrahedron)

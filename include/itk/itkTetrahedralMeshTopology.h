@@ -108,6 +108,23 @@ public:
   std::vector<VectorType>
   ComputeVertexNormals(const std::vector<PointType> & positions) const;
 
+  /** Where a ray from a surface vertex into the mesh leaves it again: the boundary triangle it crosses first and the
+   * barycentric weights of the crossing on it, so that the crossing can follow the triangle as the mesh deforms. */
+  struct WallCrossing
+  {
+    bool         Found{ false };
+    TriangleType Triangle{ { 0, 0, 0 } };
+    double       Weights[3]{ 0.0, 0.0, 0.0 };
+    double       Distance{ 0.0 }; // from the vertex, at the positions given
+  };
+
+  /** For each of the given surface vertices, the first crossing of the boundary along the inward normal (-n) within
+   * maxDistance, ignoring the triangles at the vertex itself: the opposite side of the wall (the epicardium seen
+   * from the endocardium, and the other way round). Found is false when the ray leaves no boundary within reach. */
+  std::vector<WallCrossing>
+  ComputeWallCrossings(const std::vector<IdType> & vertices, const std::vector<PointType> & positions,
+                       const std::vector<VectorType> & normals, double maxDistance) const;
+
   /** Positions of a model's vertices as a dense vector indexed by vertex id. */
   static std::vector<PointType>
   GetPositions(const BiomechanicalModel * model);
