@@ -78,15 +78,16 @@ main(int argc, char * argv[])
   filter->SetExternalWeight(0.03);
   filter->SetDamping(1.0);
   filter->SetMaximumNumberOfIterations(400);
-  int  phase = -1;
-  bool boundaryGiven = false;
+  int    phase = -1;
+  bool   boundaryGiven = false;
+  double minimumWall = -1.0;
   for (int i = 4; i < argc; ++i)
   {
     const std::string option = argv[i];
     const auto        need = [&](int n) { dbm_example::RequireValues(argc, argv, i, n); };
-    if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
+    if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi, minimumWall))
     {
-      boundaryGiven = boundaryGiven || option != "--modality";
+      boundaryGiven = boundaryGiven || (option != "--modality" && option != "--minimum-wall");
       continue;
     }
     if (option == "--young")
@@ -149,6 +150,8 @@ main(int argc, char * argv[])
     if (!boundaryGiven && dbm_example::IsStudy(argv[2]))
       dbm_example::MeasureStudy(argv[2], dbm_example::OptionValue(argc, argv, "--modality", "bright"))
         ->ConfigureBoundarySearch(filter->GetModifiableBoundarySearch(), endo.Extent);
+    if (minimumWall >= 0.0)
+      filter->GetModifiableBoundarySearch()->SetMinimumWallThickness(minimumWall);
     if (fixBase)
     {
       std::vector<itk::IdentifierType> base;

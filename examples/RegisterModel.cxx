@@ -79,13 +79,14 @@ main(int argc, char * argv[])
   itk::Vector<double, 3> axis;
   int                    phase = -1;
   bool                   boundaryGiven = false;
+  double                 minimumWall = -1.0;
   for (int i = 5; i < argc; ++i)
   {
     const std::string option = argv[i];
     const auto        need = [&](int n) { dbm_example::RequireValues(argc, argv, i, n); };
-    if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi))
+    if (dbm_example::ParseBoundaryOption(argc, argv, i, endo, epi, minimumWall))
     {
-      boundaryGiven = boundaryGiven || option != "--modality";
+      boundaryGiven = boundaryGiven || (option != "--modality" && option != "--minimum-wall");
       continue;
     }
     if (option == "--criterion")
@@ -149,6 +150,8 @@ main(int argc, char * argv[])
       initializer = dbm_example::MeasureStudy(argv[2], dbm_example::OptionValue(argc, argv, "--modality", "bright"));
     if (initializer && !boundaryGiven)
       initializer->ConfigureBoundarySearch(registration->GetModifiableBoundarySearch(), endo.Extent);
+    if (minimumWall >= 0.0)
+      registration->GetModifiableBoundarySearch()->SetMinimumWallThickness(minimumWall);
     if (align)
     {
       if (!(axis.GetNorm() > 0.0))

@@ -113,13 +113,16 @@ constexpr const char * BoundaryOptionsHelp =
   "                        expected gradient signs (the endocardium rises into bright blood, falls otherwise)\n"
   "  --inside MIN MAX      intensity range of the myocardium (on the model's side of a boundary); default: any\n"
   "  --threshold T         minimum |gradient| along the normal, intensity per mm (default 0)\n"
-  "  --extent E            search distance along the normals, mm\n";
+  "  --extent E            search distance along the normals, mm\n"
+  "  --minimum-wall W      the least myocardium (mm) a match leaves before the wall's other side, so that the\n"
+  "                        endocardium does not take the outer edge of epicardial fat (default: one\n"
+  "                        in-plane pixel when the criteria are measured from a cine study, else none)\n";
 
-/** If argv[i] is a boundary-criterion option, applies it to both surfaces, advances i past its values and
- * returns true; exits with a message when values are missing or wrong. */
+/** If argv[i] is a boundary-criterion option, applies it to both surfaces (or the minimum wall), advances i past
+ * its values and returns true; exits with a message when values are missing or wrong. */
 template <typename TParameters>
 bool
-ParseBoundaryOption(int argc, char * argv[], int & i, TParameters & endo, TParameters & epi)
+ParseBoundaryOption(int argc, char * argv[], int & i, TParameters & endo, TParameters & epi, double & minimumWall)
 {
   const std::string option = argv[i];
   const auto        need = [&](int n) { RequireValues(argc, argv, i, n); };
@@ -150,6 +153,11 @@ ParseBoundaryOption(int argc, char * argv[], int & i, TParameters & endo, TParam
   {
     need(1);
     endo.Extent = epi.Extent = ParseNumber(option, argv[++i], 0.1, 200.0);
+  }
+  else if (option == "--minimum-wall")
+  {
+    need(1);
+    minimumWall = ParseNumber(option, argv[++i], 0.0, 100.0);
   }
   else
   {

@@ -41,9 +41,17 @@ namespace
 {
 using namespace dbm_registration;
 
-// A rising step of 700 at |x|_inf = edge (mm), smooth over 0.7 mm, on a 1 mm grid, with Gaussian noise.
+// An edge of 700 over 0.7 mm (a logistic) at x = 0.
+double
+Step(double x)
+{
+  return 1.0 / (1.0 + std::exp(-x / 0.7));
+}
+
+// A 60^3 image on a 1 mm grid centred at 0 with the given intensity at each voxel centre (in visiting order).
+template <typename F>
 ImageType::Pointer
-StepImage(double edge, double noise = 0.0, unsigned int seed = 1)
+GridImage(F && intensity)
 {
   auto image = ImageType::New();
   image->SetRegions(itk::Size<3>{ { 60, 60, 60 } });
@@ -51,17 +59,26 @@ StepImage(double edge, double noise = 0.0, unsigned int seed = 1)
   origin.Fill(-29.5);
   image->SetOrigin(origin);
   image->Allocate();
-  std::mt19937                                 rng(seed);
-  std::normal_distribution<double>             gauss(0.0, noise > 0.0 ? noise : 1.0);
   itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
     ImageType::PointType p;
     image->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-    const double r = std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
-    it.Set(static_cast<float>(100.0 + 700.0 / (1.0 + std::exp(-(r - edge) / 0.7)) + (noise > 0.0 ? gauss(rng) : 0.0)));
+    it.Set(static_cast<float>(intensity(p)));
   }
   return image;
+}
+
+// A rising step of 700 at |x|_inf = edge (mm), smooth over 0.7 mm, on a 1 mm grid, with Gaussian noise.
+ImageType::Pointer
+StepImage(double edge, double noise = 0.0, unsigned int seed = 1)
+{
+  std::mt19937                     rng(seed);
+  std::normal_distribution<double> gauss(0.0, noise > 0.0 ? noise : 1.0);
+  return GridImage([&](const ImageType::PointType & p) {
+    const double r = std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
+    return 100.0 + 700.0 * Step(r - edge) + (noise > 0.0 ? gauss(rng) : 0.0);
+  });
 }
 
 // A cube model of half-width 15 mm (n^3 cells) centred at 0, every vertex tagged epicardium.
@@ -87,6 +104,20 @@ FaceCentre(const ModelType::PointType & p)
     nearEdge += std::abs(std::abs(p[d]) - 15.0) < 5.0;
   }
   return onFace == 1 && nearEdge == 1;
+}
+
+// Search criteria for an edge that rises by 700 going outward from a dark (100) side: the region range and the
+// gradient threshold well inside what the edge gives.
+SearchType::SurfaceParameters
+RisingEdge(double extent)
+{
+  SearchType::SurfaceParameters p;
+  p.Extent = extent;
+  p.GradientSign = +1;
+  p.InsideMinimum = 50;
+  p.InsideMaximum = 400;
+  p.GradientThreshold = 50;
+  return p;
 }
 
 // A uniform image (no edges, so no matches) of 40^3 voxels of 3 mm around the generic model.
@@ -119,12 +150,7 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
   const auto                         normals = topology.ComputeVertexNormals(positions);
   auto                               search = SearchType::New();
   auto                               target = search->Bind(image, model, topology);
-  SearchType::SurfaceParameters      p;
-  p.Extent = 8.0;
-  p.GradientSign = +1;
-  p.InsideMinimum = 50;
-  p.InsideMaximum = 400;
-  p.GradientThreshold = 50;
+  const auto                         p = RisingEdge(8.0);
   search->SetSurfaceParameters(Surface::Epicardium, p);
   const auto faceCentre = [&](itk::IdentifierType v) {
     int onFace = 0;
@@ -188,6 +214,71 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
               search->Search(SearchType::Target{}, positions, normals);
             }).find("make it with Bind()"),
             std::string::npos);
+}
+
+TEST(BoundaryPointSearch, MatchesDoNotCrossTheWall)
+{
+  // A wall 6 mm thick (z from -3 to 3; the face z = -3 is endocardium, normal -z) in an image of layers along z:
+  // blood below z = -14.5, myocardium up to 3.5, fat (bright) to 7.5, muscle above. Seen from the endocardium
+  // (s along -z), the fat's outer edge at s = -10.5 has the endocardium's polarity and is nearer than the true
+  // edge at s = +11.5: the plain nearest-first rule takes it, across the wall.
+  auto model = dbm_test::Slab();
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    const auto p = model->GetPoint(v);
+    model->SetSurfaceTag(v,
+                         p[2] < -2.9  ? static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV)
+                         : p[2] > 2.9 ? static_cast<int>(itk::SurfaceTagFlag::Epicardium)
+                                      : 0);
+  }
+  const auto                         image = GridImage([](const ImageType::PointType & p) {
+    return 100.0 + 700.0 * (Step(-14.5 - p[2]) + Step(p[2] - 3.5) - Step(p[2] - 7.5));
+  });
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         rest = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                         normals = topology.ComputeVertexNormals(rest);
+  auto                               search = SearchType::New();
+  search->SetSurfaceParameters(Surface::EndocardiumLV, RisingEdge(12.0));
+  search->SetSurfaceParameters(Surface::Epicardium, SearchType::SurfaceParameters{ 0.0 });
+  const auto target = search->Bind(image, model, topology);
+  // Each case: the minimum wall, where the epicardium is (z), the match expected on the endocardium's face.
+  struct Case
+  {
+    double minimum, epicardium, expected;
+  };
+  for (const Case c : { Case{ -1.0, 3.0, -10.5 },   // no constraint: across the wall
+                        Case{ 1.0, 3.0, 11.5 },     // the scan stops 1 mm short of the epicardium
+                        Case{ 0.0, 3.0, 11.5 },     // and at the epicardium itself
+                        Case{ 1.0, -2.5, 11.5 },    // a collapsed wall (0.5 mm): no scan into it at all
+                        Case{ 1.0, 10.0, -10.5 } }) // the fat edge inside a thicker wall is a match again
+  {
+    search->SetMinimumWallThickness(c.minimum);
+    auto positions = rest;
+    for (auto & p : positions)
+    {
+      if (p[2] > 2.9)
+      {
+        p[2] = c.epicardium;
+      }
+    }
+    const auto   matches = search->Search(target, positions, normals);
+    unsigned int checked = 0;
+    for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      const auto & p = rest[target.SurfaceVertices[s]];
+      if (!(p[2] < -2.9 && std::abs(p[0]) < 14.0 && std::abs(p[1]) < 14.0))
+      {
+        continue;
+      }
+      ASSERT_TRUE(matches[s].Found) << "minimum " << c.minimum << ", epicardium at " << c.epicardium;
+      // Within 0.1 mm (the fat's two edges, 4 mm apart, shift each other's gradient peak by 0.06 mm); the two
+      // candidates are 22 mm apart.
+      EXPECT_NEAR(matches[s].Distance, c.expected, 0.1)
+        << "minimum " << c.minimum << ", epicardium at " << c.epicardium;
+      ++checked;
+    }
+    EXPECT_EQ(checked, 25u);
+  }
 }
 
 TEST(BoundaryPointSearch, LocatesEdgesBetweenSamplesAndIgnoresNoise)

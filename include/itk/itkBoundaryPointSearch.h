@@ -66,6 +66,12 @@ operator<<(std::ostream & out, const BoundaryPointSearchEnums::SurfaceClass valu
  * distances are not quantised to ProfileStep and the forces they drive vary continuously). Samples outside the
  * image end the profile; a vertex without a candidate contributes nothing.
  *
+ * A match does not lie across the wall (an addition to the paper): with MinimumWallThickness set, the scan into the
+ * wall (against n) stops that far short of the wall's other side, the first boundary crossing of the ray from the
+ * vertex along -n (the epicardium seen from the endocardium and the other way round, found at Bind and followed as
+ * the model deforms). Otherwise an endocardium whose myocardium is thin next to bright fat takes the fat's outer
+ * edge, which has the endocardium's polarity, and the wall collapses onto the epicardium.
+ *
  * Parameters depend on the kind of surface, read from the model's SurfaceTag (LV endocardium, RV
  * endocardium, epicardium, base, untagged), since the profile across the endocardium and across the
  * epicardium differ; a vertex on the basal rim counts as base. Per anatomical region (the RegionLabel of
@@ -161,6 +167,10 @@ public:
   itkSetMacro(AnisotropyWeighting, bool);
   itkGetConstMacro(AnisotropyWeighting, bool);
   itkBooleanMacro(AnisotropyWeighting);
+  /** The least myocardium (mm) a match leaves between itself and the wall's other side along the normal; negative
+   * (default): matches may lie across the wall. */
+  itkSetMacro(MinimumWallThickness, double);
+  itkGetConstMacro(MinimumWallThickness, double);
   /** Distance from a candidate at which the model-side intensity is read, mm (default 1.5). */
   itkSetMacro(InsideOffset, double);
   itkGetConstMacro(InsideOffset, double);
@@ -173,6 +183,9 @@ public:
     std::vector<IdentifierType>      SurfaceVertices;
     std::vector<SurfaceClass>        VertexSurface;
     std::vector<int>                 VertexRegion; // the smallest RegionLabel of the vertex's tetrahedra
+    // Per surface vertex, where the ray along -n leaves the model (searched within the largest extent, at the
+    // positions given to Bind): the wall's other side.
+    std::vector<TetrahedralMeshTopology::WallCrossing> Wall;
   };
 
   /** Bind the search to an image (non-empty, with a finite value) and a model. */
@@ -207,6 +220,7 @@ private:
   bool                                                  m_AnisotropyWeighting{ true };
   double                                                m_AutomaticSmoothingFactor{ 0.5 };
   double                                                m_InsideOffset{ 1.5 };
+  double                                                m_MinimumWallThickness{ -1.0 };
 };
 } // namespace itk
 

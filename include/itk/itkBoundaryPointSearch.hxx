@@ -82,6 +82,36 @@ BoundaryPointSearch<TImage>::Bind(const ImageType * image, const BiomechanicalMo
     }
     target.VertexRegion[s] = range.first == range.second ? 0 : label;
   }
+  // The wall's other side of each searching vertex, within the farthest any scan can reach into the wall.
+  double reach = 0.0, regionScale = 1.0;
+  for (const auto & r : m_Regions)
+  {
+    regionScale = std::max(regionScale, r.second.ExtentScale);
+  }
+  std::vector<IdentifierType> searching;
+  for (SizeValueType s = 0; s < target.SurfaceVertices.size(); ++s)
+  {
+    const double extent = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])].Extent;
+    if (extent > 0.0)
+    {
+      searching.push_back(target.SurfaceVertices[s]);
+      reach = std::max(reach, extent * m_ExtentScale * regionScale);
+    }
+  }
+  target.Wall.resize(target.SurfaceVertices.size());
+  if (!searching.empty() && std::isfinite(reach))
+  {
+    const auto positions = TetrahedralMeshTopology::GetPositions(model);
+    const auto crossings =
+      topology.ComputeWallCrossings(searching, positions, topology.ComputeVertexNormals(positions), reach);
+    for (SizeValueType s = 0, i = 0; s < target.SurfaceVertices.size() && i < searching.size(); ++s)
+    {
+      if (target.SurfaceVertices[s] == searching[i])
+      {
+        target.Wall[s] = crossings[i++];
+      }
+    }
+  }
   return target;
 }
 
@@ -304,11 +334,29 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     const auto derivative = [&](int k) { return (profile[k + 1] - profile[k - 1]) / (2.0 * m_ProfileStep); };
     const int  insideSteps = static_cast<int>(std::lround(m_InsideOffset / m_ProfileStep));
     int        best = -1;
+    // How far the scan may go into the wall: short of its other side by the minimum thickness.
+    int inward = n;
+    if (m_MinimumWallThickness >= 0.0 && s < target.Wall.size() && target.Wall[s].Found)
+    {
+      const auto & wall = target.Wall[s];
+      VectorType   across;
+      across.Fill(0.0);
+      for (unsigned int i = 0; i < 3; ++i)
+      {
+        across += (positions[wall.Triangle[i]] - positions[v]) * wall.Weights[i];
+      }
+      const double room = -(across * normals[v]) - m_MinimumWallThickness;
+      inward = room > 0.0 ? std::min(n, static_cast<int>(std::floor(room / m_ProfileStep))) : -1;
+    }
     for (int offset = 0; offset <= n && best < 0; ++offset)
     {
-      // Nearest first: s = +offset, then -offset.
+      // Nearest first: s = +offset, then -offset (within the wall's room).
       for (const int sign : { 1, -1 })
       {
+        if (sign < 0 && offset > inward)
+        {
+          continue;
+        }
         const int k = (n + margin) + sign * offset;
         if (!valid(k - 2) || !valid(k - 1) || !valid(k) || !valid(k + 1) || !valid(k + 2) || !valid(k - insideSteps))
         {
@@ -427,7 +475,7 @@ BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
   os << indent << "ProfileSmoothing: " << m_ProfileSmoothing
      << (m_ProfileSmoothing < 0.0 ? " (automatic: half the smallest spacing)" : " mm") << std::endl;
   os << indent << "ExtentScale: " << m_ExtentScale << ", ProfileStep: " << m_ProfileStep
-     << ", InsideOffset: " << m_InsideOffset << std::endl;
+     << ", InsideOffset: " << m_InsideOffset << ", MinimumWallThickness: " << m_MinimumWallThickness << std::endl;
 }
 } // namespace itk
 
