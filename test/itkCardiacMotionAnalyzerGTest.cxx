@@ -264,11 +264,12 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 // sub-steps (EF 3.6 points low, volumes within 8.2 %, 1.96 mm, cycle closure 3.3 mm). Not in the list (see the
 // README's limitations): SPECT with 20 % shading (EF within 0.4 point, but volumes 2-9 % large, myocardium 21-38 %
 // small, most fits at their cap).
+// Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.076, Ecc 0.059, Ell 0.075 (worst: the apical cap,
+// segment 17, whose 1 mm motion is below the voxel), on black-blood 0.21, 0.12, 0.19: bounds just above. Fits at
+// their cap: bFFE none, black-blood 2.
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
-  // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.073, Ecc 0.053, Ell 0.067 (worst: the apical
-  // cap, segment 17, whose 1 mm motion is below the voxel; segments 1-16 Ecc within 0.03), on black-blood 0.22,
-  // 0.12, 0.18: bounds just above. Fits at their cap: bFFE none, black-blood 3.
+  // Per case: EF, volume, distance, strain (Err, Ecc, Ell), myocardium, closure, sub-steps, fits at cap, section.
   ::testing::Values(PhantomCase{ dbm_registration::Modality::BrightBlood,
                                  1.0,
                                  0.02,
@@ -436,8 +437,9 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
   // Real hearts, nothing given but the study: volumes by disc summation over the slices the experts contoured
   // (the fitted cavity's section on each slice times the slice spacing), EF, and the distance of the expert
   // endocardial contour points to the fitted endocardium at ED and ES.
-  // The bounds below are what the method reaches today (see the README's table), so that a change that makes
-  // it worse fails; issue 15's targets (EF within 5 points, volumes within 10 %, 2.5 mm) are not all met yet.
+  // SCD0000201 is held to issue 15's targets (EF within 5 points, volumes within 10 %, 2.5 mm); SCD0000101, which
+  // does not meet them yet, to what the method reaches today (see the README's table), so that a change that
+  // makes it worse fails.
   if (!dbm_sunnybrook::Available())
   {
     GTEST_SKIP() << "the Sunnybrook data are not at " << dbm_sunnybrook::Root();
@@ -447,10 +449,10 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
     const char * name;
     double       volume, ef, distance;
   };
-  // With the slices' intensities evened out and the apex held (the defaults), SCD0000201's EF is within the
-  // issue's 5 points and its volumes within 10 %; the first patient's cavity is 21-25 % small (3.2 mm from the
-  // contours: trabeculae the experts leave in the cavity) and its EF 3.0 points high; SCD0000201 EF 4.1 low.
-  for (const Bound & bound : { Bound{ "SCD0000101", 0.26, 4.0, 3.5 }, Bound{ "SCD0000201", 0.10, 5.0, 2.75 } })
+  // With the defaults (slices' intensities evened out, apex held, matches that do not cross the wall) SCD0000201
+  // meets the issue's targets: EDV +1.3 %, ESV +2.0 %, EF 0.5 points low, 2.48 / 2.16 mm. The first patient's
+  // cavity is 20-24 % small (3.2 mm from the contours: trabeculae the experts leave in the cavity), EF 3.0 high.
+  for (const Bound & bound : { Bound{ "SCD0000101", 0.26, 4.0, 3.5 }, Bound{ "SCD0000201", 0.10, 5.0, 2.5 } })
   {
     const auto patient = dbm_sunnybrook::Load(bound.name);
     auto       analyzer = AnalyzerType::New();

@@ -81,7 +81,8 @@ operator<<(std::ostream & out, const LeftVentricleInitializerEnums::Modality val
  *
  * Results are then turned into the fit's set-up: ConfigureModelSource (a generic model with the measured
  * cavity and wall), ComputeInitialTransform (the model's cavity axis and centre onto the measured ones),
- * ConfigureBoundarySearch (intensity ranges and gradient thresholds from the measured levels, per modality).
+ * ConfigureBoundarySearch (intensity ranges and gradient thresholds from the measured levels, per modality, and a
+ * minimum wall of one in-plane pixel that matches may not cross).
  * Every value can be overridden by the caller. Errors (itk::ExceptionObject): no sequence, fewer than 3
  * frames or 2 slices, a sequence whose values are not finite, no LV-like cavity in the middle slices.
  *
@@ -193,7 +194,8 @@ public:
    * patient's LPS frame, projected orthogonally to the axis). */
   typename TransformType::Pointer
   ComputeInitialTransform(const BiomechanicalModel * model) const;
-  /** Endocardial and epicardial criteria from the measured levels (the modality sets the gradient signs). */
+  /** Endocardial and epicardial criteria from the measured levels (the modality sets the gradient signs), and the
+   * search's MinimumWallThickness: the larger in-plane spacing. */
   template <typename TImage>
   void
   ConfigureBoundarySearch(BoundaryPointSearch<TImage> * search, double extent) const;

@@ -1616,6 +1616,9 @@ LeftVentricleInitializer<TSequence>::ConfigureBoundarySearch(BoundaryPointSearch
     endo.InsideMinimum = epi.InsideMinimum = 0.5 * (blood + myocardium);
     endo.InsideMaximum = epi.InsideMaximum = myocardium + contrast;
   }
+  // A match leaves at least a pixel of myocardium before the wall's other side: no thinner wall shows as a dark
+  // (or bright) band between its two edges, and without it the endocardium takes the outer edge of epicardial fat.
+  search->SetMinimumWallThickness(spacing);
   search->SetSurfaceParameters(SearchType::SurfaceClass::EndocardiumLV, endo);
   search->SetSurfaceParameters(SearchType::SurfaceClass::Epicardium, epi);
 }
