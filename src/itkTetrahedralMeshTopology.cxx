@@ -234,6 +234,25 @@ TetrahedralMeshTopology::ComputeWallCrossings(const std::vector<IdType> &     ve
   {
     return crossings;
   }
+  // Non-finite coordinates would make no grid cell (and casting NaN to an index is undefined): named instead.
+  for (const auto & tri : m_BoundaryTriangles)
+  {
+    for (const IdType v : tri)
+    {
+      if (!std::isfinite(positions[v][0]) || !std::isfinite(positions[v][1]) || !std::isfinite(positions[v][2]))
+      {
+        itkGenericExceptionMacro("ComputeWallCrossings: surface vertex " << v << " is not finite: " << positions[v]);
+      }
+    }
+  }
+  for (const IdType v : vertices)
+  {
+    if (v >= m_NumberOfPoints)
+    {
+      itkGenericExceptionMacro("ComputeWallCrossings: vertex " << v << " is beyond the mesh's " << m_NumberOfPoints
+                                                               << " vertices");
+    }
+  }
   // The boundary triangles binned in a uniform grid of cells about a quarter of the reach wide (at most 64 per
   // axis), so that each ray tests only the triangles near its segment.
   double low[3], high[3];
@@ -294,9 +313,9 @@ TetrahedralMeshTopology::ComputeWallCrossings(const std::vector<IdType> &     ve
     const IdType      v = vertices[s];
     const VectorType  direction = -normals[v];
     const PointType & origin = positions[v];
-    if (direction.GetSquaredNorm() == 0.0)
+    if (!(direction.GetSquaredNorm() > 0.0) || !std::isfinite(direction.GetSquaredNorm()))
     {
-      continue;
+      continue; // an interior vertex (no normal): no wall to cross
     }
     int from[3], to[3];
     for (unsigned int d = 0; d < 3; ++d)

@@ -25,6 +25,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using dbm_test::PointType;
@@ -275,6 +276,16 @@ TEST(TetrahedralMeshTopology, WallCrossingsAgainstTheSlabAndABruteForceSearch)
   EXPECT_NE(
     dbm_test::ExceptionText([&] { topology.ComputeWallCrossings(vertices, x, n, -1.0); }).find("-1 mm, must be finite"),
     std::string::npos);
+  auto bad = x;
+  bad[vertices[7]][1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(dbm_test::ExceptionText([&] {
+              topology.ComputeWallCrossings(vertices, bad, n, reach);
+            }).find("surface vertex " + std::to_string(vertices[7]) + " is not finite"),
+            std::string::npos);
+  EXPECT_NE(dbm_test::ExceptionText([&] {
+              topology.ComputeWallCrossings({ x.size() }, x, n, reach);
+            }).find("is beyond the mesh's"),
+            std::string::npos);
 }
 
 TEST(BiomechanicalModel, CheckTetrahedraNamesTheBadTetrahedron)
