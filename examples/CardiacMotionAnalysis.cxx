@@ -71,6 +71,9 @@ Usage(const char * name)
     << "  --weight W         external-force weight of the local fit, relative to the stiffness (default 0.2\n"
     << "                     at 1.5 mm in-plane or finer, 0.2 x 1.5 / spacing on coarser grids)\n"
     << "  --iterations N     step cap of each local fit (default 1000)\n"
+    << "  --minimum-wall W   the least myocardium (mm) a match leaves before the wall's other side, so that the\n"
+    << "                     endocardium does not take the outer edge of epicardial fat (default: one\n"
+    << "                     in-plane pixel; BoundaryPointSearch::MinimumWallThickness)\n"
     << "  --rest-shape-updates N  rest-shape updates of each local fit (default 2, see\n"
     << "                     TensorMassDeformableMeshFilter::NumberOfRestShapeUpdates)\n"
     << "  --no-hold-apex     let the cavity's apex pass the apical edge of the most apical slice with cavity\n"
@@ -117,7 +120,7 @@ main(int argc, char * argv[])
 {
   std::string input, outputDirectory, series, phantomPreset, noise = "rician";
   std::string modality;
-  double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0;
+  double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
   bool        figures = true, holdApex = true, normalizeSlices = true;
   int         restUpdates = -1;
@@ -147,6 +150,8 @@ main(int argc, char * argv[])
       weight = dbm_example::ParseNumber(option, value(), 1e-4, 100.0);
     else if (option == "--rest-shape-updates")
       restUpdates = static_cast<int>(dbm_example::ParseCount(option, value(), 0, 20));
+    else if (option == "--minimum-wall")
+      minimumWall = dbm_example::ParseNumber(option, value(), 0.0, 100.0);
     else if (option == "--iterations")
       iterations = dbm_example::ParseCount(option, value(), 1, 1000000);
     else if (option == "--ef")
@@ -281,6 +286,11 @@ main(int argc, char * argv[])
     deform->SetMaximumNumberOfIterations(iterations);
     if (restUpdates >= 0)
       deform->SetNumberOfRestShapeUpdates(static_cast<unsigned int>(restUpdates));
+    if (minimumWall >= 0.0)
+    {
+      deform->GetModifiableBoundarySearch()->SetMinimumWallThickness(minimumWall);
+      tracker->GetModifiableRegistration()->GetModifiableBoundarySearch()->SetMinimumWallThickness(minimumWall);
+    }
     tracker->AddObserver(itk::IterationEvent(), [tracker, &size](const itk::EventObject &) {
       const auto pass = tracker->GetCurrentPass();
       std::cerr << "track: "
@@ -362,6 +372,9 @@ main(int argc, char * argv[])
                                        : "true")
            << "},\n"
            << "    \"search_extent_mm\": {\"value\": " << extent << ", \"automatic\": false},\n"
+           << "    \"minimum_wall_mm\": {\"value\": "
+           << deform->GetModifiableBoundarySearch()->GetMinimumWallThickness()
+           << ", \"automatic\": " << (minimumWall >= 0.0 ? "false" : "true") << "},\n"
            << "    \"external_weight\": {\"value\": " << deform->GetExternalWeight()
            << ", \"automatic\": " << (weight > 0.0 ? "false" : "true") << "},\n"
            << "    \"iterations\": {\"value\": " << iterations << ", \"automatic\": false},\n"

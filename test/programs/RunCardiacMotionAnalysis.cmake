@@ -17,6 +17,12 @@ string(JSON ef GET "${summary}" EF_percent)
 string(JSON exact GET "${summary}" phantom_exact EF_percent)
 string(JSON frames GET "${summary}" frames)
 string(JSON discEf GET "${summary}" disc_summation EF_percent) # fails when the key is missing
+# The minimum wall is the phantom's in-plane pixel, measured, not a constant.
+string(JSON wall GET "${summary}" parameters minimum_wall_mm value)
+string(JSON wallAutomatic GET "${summary}" parameters minimum_wall_mm automatic)
+if(NOT wall GREATER 0 OR NOT wallAutomatic STREQUAL "ON")
+  message(FATAL_ERROR "summary.json: minimum_wall_mm ${wall} (automatic ${wallAutomatic}), expected a measured pixel")
+endif()
 math(EXPR lines "${frames} + 1")
 file(STRINGS "${WORK_DIR}/volumes.csv" volumes)
 list(LENGTH volumes n)
