@@ -20,6 +20,7 @@
 #include "itkNumericTraits.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -255,57 +256,68 @@ TetrahedralMeshTopology::ComputeWallCrossings(const std::vector<IdType> &     ve
   }
   // The boundary triangles binned in a uniform grid of cells about a quarter of the reach wide (at most 64 per
   // axis), so that each ray tests only the triangles near its segment.
-  double low[3], high[3];
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    low[d] = std::numeric_limits<double>::max();
-    high[d] = std::numeric_limits<double>::lowest();
-  }
+  using Box = std::array<PointType, 2>; // lower and upper corner
+  const auto boxOf = [](const PointType & a, const PointType & b) {
+    Box box{ { a, a } };
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      box[0][d] = std::min(a[d], b[d]);
+      box[1][d] = std::max(a[d], b[d]);
+    }
+    return box;
+  };
+  const auto grow = [](Box & box, const PointType & p) {
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      box[0][d] = std::min(box[0][d], p[d]);
+      box[1][d] = std::max(box[1][d], p[d]);
+    }
+  };
+  std::vector<Box> triangleBoxes;
+  triangleBoxes.reserve(m_BoundaryTriangles.size());
   for (const auto & tri : m_BoundaryTriangles)
   {
-    for (const IdType v : tri)
-    {
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        low[d] = std::min(low[d], positions[v][d]);
-        high[d] = std::max(high[d], positions[v][d]);
-      }
-    }
+    triangleBoxes.push_back(boxOf(positions[tri[0]], positions[tri[1]]));
+    grow(triangleBoxes.back(), positions[tri[2]]);
+  }
+  Box all = triangleBoxes.front();
+  for (const Box & box : triangleBoxes)
+  {
+    grow(all, box[0]);
+    grow(all, box[1]);
   }
   double cell = 0.25 * maxDistance;
+  int    cells[3];
   for (unsigned int d = 0; d < 3; ++d)
   {
-    cell = std::max(cell, (high[d] - low[d]) / 64.0);
+    cell = std::max(cell, (all[1][d] - all[0][d]) / 64.0);
   }
-  int cells[3];
   for (unsigned int d = 0; d < 3; ++d)
   {
-    cells[d] = std::max(1, static_cast<int>(std::ceil((high[d] - low[d]) / cell)));
+    cells[d] = std::max(1, static_cast<int>(std::ceil((all[1][d] - all[0][d]) / cell)));
   }
-  const auto cellOf = [&](double x, unsigned int d) {
-    return std::max(0, std::min(cells[d] - 1, static_cast<int>(std::floor((x - low[d]) / cell))));
-  };
-  std::vector<std::vector<SizeValueType>> bins(static_cast<size_t>(cells[0]) * cells[1] * cells[2]);
-  for (SizeValueType t = 0; t < m_BoundaryTriangles.size(); ++t)
-  {
+  // Calls f with the index of every cell that the box overlaps.
+  const auto forCells = [&](const Box & box, const auto & f) {
     int from[3], to[3];
     for (unsigned int d = 0; d < 3; ++d)
     {
-      double a = std::numeric_limits<double>::max(), b = std::numeric_limits<double>::lowest();
-      for (const IdType v : m_BoundaryTriangles[t])
+      for (int corner = 0; corner < 2; ++corner)
       {
-        a = std::min(a, positions[v][d]);
-        b = std::max(b, positions[v][d]);
+        (corner == 0 ? from : to)[d] =
+          std::max(0, std::min(cells[d] - 1, static_cast<int>(std::floor((box[corner][d] - all[0][d]) / cell))));
       }
-      from[d] = cellOf(a, d);
-      to[d] = cellOf(b, d);
     }
     for (int k = from[2]; k <= to[2]; ++k)
       for (int j = from[1]; j <= to[1]; ++j)
         for (int i = from[0]; i <= to[0]; ++i)
         {
-          bins[(static_cast<size_t>(k) * cells[1] + j) * cells[0] + i].push_back(t);
+          f((static_cast<size_t>(k) * cells[1] + j) * cells[0] + i);
         }
+  };
+  std::vector<std::vector<SizeValueType>> bins(static_cast<size_t>(cells[0]) * cells[1] * cells[2]);
+  for (SizeValueType t = 0; t < m_BoundaryTriangles.size(); ++t)
+  {
+    forCells(triangleBoxes[t], [&](size_t b) { bins[b].push_back(t); });
   }
   std::vector<SizeValueType> stamp(m_BoundaryTriangles.size(), NumericTraits<SizeValueType>::max());
   for (SizeValueType s = 0; s < vertices.size(); ++s)
@@ -317,57 +329,46 @@ TetrahedralMeshTopology::ComputeWallCrossings(const std::vector<IdType> &     ve
     {
       continue; // an interior vertex (no normal): no wall to cross
     }
-    int from[3], to[3];
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      const double a = origin[d], b = origin[d] + maxDistance * direction[d];
-      from[d] = cellOf(std::min(a, b), d);
-      to[d] = cellOf(std::max(a, b), d);
-    }
     WallCrossing & crossing = crossings[s];
     double         nearest = maxDistance;
-    for (int k = from[2]; k <= to[2]; ++k)
-      for (int j = from[1]; j <= to[1]; ++j)
-        for (int i = from[0]; i <= to[0]; ++i)
+    forCells(boxOf(origin, origin + direction * maxDistance), [&](size_t b) {
+      for (const SizeValueType t : bins[b])
+      {
+        const auto & tri = m_BoundaryTriangles[t];
+        if (stamp[t] == s || tri[0] == v || tri[1] == v || tri[2] == v)
         {
-          for (const SizeValueType t : bins[(static_cast<size_t>(k) * cells[1] + j) * cells[0] + i])
-          {
-            const auto & tri = m_BoundaryTriangles[t];
-            if (stamp[t] == s || tri[0] == v || tri[1] == v || tri[2] == v)
-            {
-              continue;
-            }
-            stamp[t] = s;
-            // Moller-Trumbore: origin + distance * direction = (1 - u - w) a + u b + w c.
-            const VectorType e1 = positions[tri[1]] - positions[tri[0]];
-            const VectorType e2 = positions[tri[2]] - positions[tri[0]];
-            const VectorType p = TetrahedronGeometry::Cross(direction, e2);
-            const double     det = e1 * p;
-            if (std::abs(det) < 1e-12 * e1.GetSquaredNorm() * e2.GetNorm())
-            {
-              continue; // the ray runs along the triangle's plane
-            }
-            const VectorType q = origin - positions[tri[0]];
-            const double     u = (q * p) / det;
-            const VectorType r = TetrahedronGeometry::Cross(q, e1);
-            const double     w = (direction * r) / det;
-            const double     distance = (e2 * r) / det;
-            // A ray through an edge or a vertex of the surface hits its triangles at the rounding's mercy: a small
-            // tolerance keeps the hit on one of them.
-            constexpr double tolerance = 1e-9;
-            if (u < -tolerance || w < -tolerance || u + w > 1.0 + tolerance || !(distance > 0.0) || distance >= nearest)
-            {
-              continue;
-            }
-            nearest = distance;
-            crossing.Found = true;
-            crossing.Triangle = tri;
-            crossing.Weights[0] = 1.0 - u - w;
-            crossing.Weights[1] = u;
-            crossing.Weights[2] = w;
-            crossing.Distance = distance;
-          }
+          continue;
         }
+        stamp[t] = s;
+        // Moller-Trumbore: origin + distance * direction = (1 - u - w) a + u b + w c.
+        const VectorType e1 = positions[tri[1]] - positions[tri[0]];
+        const VectorType e2 = positions[tri[2]] - positions[tri[0]];
+        const VectorType p = TetrahedronGeometry::Cross(direction, e2);
+        const double     det = e1 * p;
+        if (std::abs(det) < 1e-12 * e1.GetSquaredNorm() * e2.GetNorm())
+        {
+          continue; // the ray runs along the triangle's plane
+        }
+        const VectorType q = origin - positions[tri[0]];
+        const double     u = (q * p) / det;
+        const VectorType r = TetrahedronGeometry::Cross(q, e1);
+        const double     w = (direction * r) / det;
+        const double     distance = (e2 * r) / det;
+        // A ray through an edge or a vertex of the surface hits its triangles at the rounding's mercy: a small
+        // tolerance keeps the hit on one of them.
+        constexpr double tolerance = 1e-9;
+        if (u < -tolerance || w < -tolerance || u + w > 1.0 + tolerance || !(distance > 0.0) || distance >= nearest)
+        {
+          continue;
+        }
+        nearest = distance;
+        crossing.Found = true;
+        crossing.Triangle = tri;
+        crossing.Weights[0] = 1.0 - u - w;
+        crossing.Weights[1] = u;
+        crossing.Weights[2] = w;
+      }
+    });
   }
   return crossings;
 }

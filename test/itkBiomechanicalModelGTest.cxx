@@ -202,16 +202,10 @@ TEST(TetrahedralMeshTopology, WallCrossingsAgainstTheSlabAndABruteForceSearch)
   for (size_t i = 0; i < lower.size(); ++i)
   {
     ASSERT_TRUE(crossings[i].Found) << "vertex " << lower[i];
-    EXPECT_NEAR(crossings[i].Distance, 6.0, 1e-9);
-    itk::Vector<double, 3> q;
-    q.Fill(0.0);
-    for (unsigned int k = 0; k < 3; ++k)
-    {
-      q += positions[crossings[i].Triangle[k]].GetVectorFromOrigin() * crossings[i].Weights[k];
-    }
+    EXPECT_NEAR(crossings[i].Point(positions).EuclideanDistanceTo(positions[lower[i]]), 6.0, 1e-9);
     auto above = positions[lower[i]];
     above[2] = 3.0;
-    EXPECT_NEAR((q - above.GetVectorFromOrigin()).GetNorm(), 0.0, 1e-9);
+    EXPECT_NEAR(crossings[i].Point(positions).EuclideanDistanceTo(above), 0.0, 1e-9);
   }
   // Beyond reach: not found.
   for (const auto & c : slabTopology.ComputeWallCrossings(lower, positions, normals, 5.9))
@@ -261,7 +255,7 @@ TEST(TetrahedralMeshTopology, WallCrossingsAgainstTheSlabAndABruteForceSearch)
     ASSERT_EQ(binned[i].Found, hit) << "vertex " << v;
     if (hit)
     {
-      EXPECT_NEAR(binned[i].Distance, nearest, 1e-9) << "vertex " << v;
+      EXPECT_NEAR(binned[i].Point(x).EuclideanDistanceTo(x[v]), nearest, 1e-9) << "vertex " << v;
       ++found;
     }
   }

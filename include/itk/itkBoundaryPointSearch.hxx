@@ -338,14 +338,7 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     int inward = n;
     if (m_MinimumWallThickness >= 0.0 && s < target.Wall.size() && target.Wall[s].Found)
     {
-      const auto & wall = target.Wall[s];
-      VectorType   across;
-      across.Fill(0.0);
-      for (unsigned int i = 0; i < 3; ++i)
-      {
-        across += (positions[wall.Triangle[i]] - positions[v]) * wall.Weights[i];
-      }
-      const double room = -(across * normals[v]) - m_MinimumWallThickness;
+      const double room = -((target.Wall[s].Point(positions) - positions[v]) * normals[v]) - m_MinimumWallThickness;
       inward = room > 0.0 ? std::min(n, static_cast<int>(std::floor(room / m_ProfileStep))) : -1;
     }
     for (int offset = 0; offset <= n && best < 0; ++offset)

@@ -115,7 +115,22 @@ public:
     bool         Found{ false };
     TriangleType Triangle{ { 0, 0, 0 } };
     double       Weights[3]{ 0.0, 0.0, 0.0 };
-    double       Distance{ 0.0 }; // from the vertex, at the positions given
+
+    /** The crossing's position for the given vertex positions (those of the call, or later ones). */
+    PointType
+    Point(const std::vector<PointType> & positions) const
+    {
+      PointType p;
+      p.Fill(0.0);
+      for (unsigned int i = 0; i < 3; ++i)
+      {
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          p[d] += Weights[i] * positions[Triangle[i]][d];
+        }
+      }
+      return p;
+    }
   };
 
   /** For each of the given surface vertices, the first crossing of the boundary along the inward normal (-n) within
