@@ -323,8 +323,9 @@ TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
   }
 }
 
-TEST(CardiacMotionAnalyzer, HoldApexBoundsBothStagesByTheInitializersApexPlane)
+TEST(CardiacMotionAnalyzer, SetsUpBothStagesFromTheInitializer)
 {
+  // The apex plane (HoldApex) and the minimum wall, on the affine stage and on the local fit.
   auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BrightBlood);
   sequence->SetNumberOfFrames(5);
   auto analyzer = AnalyzerType::New();
@@ -339,6 +340,14 @@ TEST(CardiacMotionAnalyzer, HoldApexBoundsBothStagesByTheInitializersApexPlane)
   EXPECT_EQ(tracker->GetModifiableDeformableFilter()->GetApexPlanePoint(), init->GetApexPlanePoint());
   EXPECT_LT((tracker->GetModifiableDeformableFilter()->GetApexPlaneNormal() - init->GetBasePlaneNormal()).GetNorm(),
             1e-12);
+  // The minimum wall is the image's in-plane resolution: the larger in-plane spacing.
+  const auto & spacing = sequence->GetOutput()->GetSpacing();
+  const double pixel = std::max(spacing[0], spacing[1]);
+  EXPECT_GT(pixel, 0.0);
+  EXPECT_DOUBLE_EQ(tracker->GetModifiableRegistration()->GetModifiableBoundarySearch()->GetMinimumWallThickness(),
+                   pixel);
+  EXPECT_DOUBLE_EQ(tracker->GetModifiableDeformableFilter()->GetModifiableBoundarySearch()->GetMinimumWallThickness(),
+                   pixel);
   analyzer->HoldApexOff();
   analyzer->Initialize();
   EXPECT_FALSE(tracker->GetModifiableRegistration()->GetHasApexPlane());
