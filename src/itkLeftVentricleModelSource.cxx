@@ -120,10 +120,12 @@ LeftVentricleModelSource::GenerateData()
     {
       for (unsigned int j = 0; j < nPhi; ++j)
       {
-        IdentifierType corner[8];
+        // Reflected: the cell's phi axis reversed in odd sectors, so that the split mirrors its neighbours'.
+        const unsigned int mirror = m_Subdivision == SubdivisionType::Reflected ? (j & 1u) : 0u;
+        IdentifierType     corner[8];
         for (unsigned int c = 0; c < 8; ++c)
         {
-          corner[c] = nodeId(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+          corner[c] = nodeId(i + (c & 1), j + (((c >> 1) & 1) ^ mirror), k + ((c >> 2) & 1));
         }
         for (const auto & path : kuhn)
         {
@@ -283,6 +285,7 @@ LeftVentricleModelSource::PrintSelf(std::ostream & os, Indent indent) const
   os << indent << "Helix angles (endo, epi): " << m_EndocardialHelixAngle << ", " << m_EpicardialHelixAngle
      << std::endl;
   os << indent << "Zoning: " << m_Zoning << std::endl;
+  os << indent << "Subdivision: " << m_Subdivision << std::endl;
 }
 
 std::ostream &
@@ -297,6 +300,22 @@ operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Zoning value
         return "itk::LeftVentricleModelSourceEnums::Zoning::Levels";
       default:
         return "INVALID VALUE FOR itk::LeftVentricleModelSourceEnums::Zoning";
+    }
+  }();
+}
+
+std::ostream &
+operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Subdivision value)
+{
+  return out << [value] {
+    switch (value)
+    {
+      case LeftVentricleModelSourceEnums::Subdivision::Kuhn:
+        return "itk::LeftVentricleModelSourceEnums::Subdivision::Kuhn";
+      case LeftVentricleModelSourceEnums::Subdivision::Reflected:
+        return "itk::LeftVentricleModelSourceEnums::Subdivision::Reflected";
+      default:
+        return "INVALID VALUE FOR itk::LeftVentricleModelSourceEnums::Subdivision";
     }
   }();
 }

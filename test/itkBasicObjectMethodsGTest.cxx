@@ -326,6 +326,11 @@ TEST(LeftVentricleModelSource, EnumerationsPrintTheirNames)
   ExpectNames<itk::LeftVentricleModelSourceEnums::Zoning>(
     { { itk::LeftVentricleModelSourceEnums::Zoning::AHA17, "itk::LeftVentricleModelSourceEnums::Zoning::AHA17" },
       { itk::LeftVentricleModelSourceEnums::Zoning::Levels, "itk::LeftVentricleModelSourceEnums::Zoning::Levels" } });
+  ExpectNames<itk::LeftVentricleModelSourceEnums::Subdivision>(
+    { { itk::LeftVentricleModelSourceEnums::Subdivision::Kuhn,
+        "itk::LeftVentricleModelSourceEnums::Subdivision::Kuhn" },
+      { itk::LeftVentricleModelSourceEnums::Subdivision::Reflected,
+        "itk::LeftVentricleModelSourceEnums::Subdivision::Reflected" } });
 }
 
 TEST(PointSetTransformEstimation, EnumerationsPrintTheirNames)

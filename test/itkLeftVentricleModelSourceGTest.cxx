@@ -17,13 +17,18 @@
  *=========================================================================*/
 #include "dbmTestHelpers.h"
 #include "itkLeftVentricleModelSource.h"
+#include "itkMath.h"
 #include "itkTetrahedralMeshTopology.h"
+#include "itkTensorMassStiffness.h"
 #include "itkTetrahedronGeometry.h"
 #include "itkVentricularFunction.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace
@@ -59,41 +64,150 @@ CavityVolume(const itk::BiomechanicalModel * model)
 
 TEST(LeftVentricleModelSource, DefaultModelHasThePapersSizeAndValidTetrahedra)
 {
-  auto source = SourceType::New();
-  auto model = Generate(source);
-  EXPECT_EQ(model->GetNumberOfPoints(), 2308u);
-  EXPECT_EQ(model->GetNumberOfCells(), 10152u);
-  EXPECT_NO_THROW(model->CheckTetrahedra());
-  const auto p = itk::TetrahedralMeshTopology::GetPositions(model);
-  double     minAngle = 180.0, minRatio = 1.0;
-  for (const auto & t : model->GetTetrahedra())
+  // Both subdivisions: the reflected one has the same cells, split into the same number of tetrahedra.
+  for (const auto subdivision : { SourceType::SubdivisionType::Kuhn, SourceType::SubdivisionType::Reflected })
   {
-    EXPECT_GT(TetrahedronGeometry::SignedVolume(p[t[0]], p[t[1]], p[t[2]], p[t[3]]), 0.0);
-    minAngle = std::min(minAngle, TetrahedronGeometry::MinimumDihedralAngle(p[t[0]], p[t[1]], p[t[2]], p[t[3]]));
-    minRatio = std::min(minRatio, TetrahedronGeometry::RadiusRatio(p[t[0]], p[t[1]], p[t[2]], p[t[3]]));
-  }
-  // Stated in the class documentation.
-  std::cout << "smallest dihedral angle " << minAngle << " deg, smallest radius ratio " << minRatio << std::endl;
-  EXPECT_GT(minAngle, 9.5);
-  EXPECT_GT(minRatio, 0.3);
-  // Conforming: a closed surface (every boundary edge in exactly two boundary triangles), Euler characteristic 2.
-  const itk::TetrahedralMeshTopology                                 topology(model);
-  std::map<std::pair<itk::IdentifierType, itk::IdentifierType>, int> edgeUse;
-  for (const auto & tri : topology.GetBoundaryTriangles())
-  {
-    for (unsigned int e = 0; e < 3; ++e)
+    SCOPED_TRACE(subdivision);
+    auto source = SourceType::New();
+    source->SetSubdivision(subdivision);
+    auto model = Generate(source);
+    EXPECT_EQ(model->GetNumberOfPoints(), 2308u);
+    EXPECT_EQ(model->GetNumberOfCells(), 10152u);
+    EXPECT_NO_THROW(model->CheckTetrahedra());
+    const auto p = itk::TetrahedralMeshTopology::GetPositions(model);
+    double     minAngle = 180.0, minRatio = 1.0;
+    for (const auto & t : model->GetTetrahedra())
     {
-      const auto a = tri[e], b = tri[(e + 1) % 3];
-      ++edgeUse[{ std::min(a, b), std::max(a, b) }];
+      EXPECT_GT(TetrahedronGeometry::SignedVolume(p[t[0]], p[t[1]], p[t[2]], p[t[3]]), 0.0);
+      minAngle = std::min(minAngle, TetrahedronGeometry::MinimumDihedralAngle(p[t[0]], p[t[1]], p[t[2]], p[t[3]]));
+      minRatio = std::min(minRatio, TetrahedronGeometry::RadiusRatio(p[t[0]], p[t[1]], p[t[2]], p[t[3]]));
     }
+    // Stated in the class documentation.
+    std::cout << "smallest dihedral angle " << minAngle << " deg, smallest radius ratio " << minRatio << std::endl;
+    EXPECT_GT(minAngle, 9.5);
+    EXPECT_GT(minRatio, 0.3);
+    // Conforming: a closed surface (every boundary edge in exactly two boundary triangles), Euler characteristic 2.
+    const itk::TetrahedralMeshTopology                                 topology(model);
+    std::map<std::pair<itk::IdentifierType, itk::IdentifierType>, int> edgeUse;
+    for (const auto & tri : topology.GetBoundaryTriangles())
+    {
+      for (unsigned int e = 0; e < 3; ++e)
+      {
+        const auto a = tri[e], b = tri[(e + 1) % 3];
+        ++edgeUse[{ std::min(a, b), std::max(a, b) }];
+      }
+    }
+    for (const auto & e : edgeUse)
+    {
+      EXPECT_EQ(e.second, 2);
+    }
+    const long euler = static_cast<long>(topology.GetSurfaceVertices().size()) - static_cast<long>(edgeUse.size()) +
+                       static_cast<long>(topology.GetBoundaryTriangles().size());
+    EXPECT_EQ(euler, 2);
   }
-  for (const auto & e : edgeUse)
+}
+
+TEST(LeftVentricleModelSource, ReflectedSubdivisionIsMirrorSymmetricAndDoesNotTwist)
+{
+  // The mirror y -> -y (the plane phi = 0 through the axis, a sector boundary) maps every tetrahedron of the
+  // reflected mesh onto one of its tetrahedra, and none of the Kuhn mesh's. Under a radial push of the endocardium
+  // (2 mm inwards, its tangential motion held), the free epicardium of the reflected mesh does not turn about the
+  // axis; the chiral Kuhn mesh's does (the static solution of the tensor-mass stiffness, isotropic E = 1, nu = 0.3).
+  double twist[2] = { 0.0, 0.0 };
+  for (const auto subdivision : { SourceType::SubdivisionType::Kuhn, SourceType::SubdivisionType::Reflected })
   {
-    EXPECT_EQ(e.second, 2);
+    SCOPED_TRACE(subdivision);
+    const bool reflected = subdivision == SourceType::SubdivisionType::Reflected;
+    auto       source = SourceType::New();
+    source->SetSubdivision(subdivision);
+    auto       model = Generate(source);
+    const auto X = itk::TetrahedralMeshTopology::GetPositions(model);
+    // Vertices by position, rounded to 1e-6 mm (the grid's nodes are millimetres apart).
+    std::map<std::array<long long, 3>, itk::IdentifierType> byPosition;
+    const auto                                              key = [](const itk::Point<double, 3> & p, double ySign) {
+      return std::array<long long, 3>{
+        { std::llround(p[0] * 1e6), std::llround(ySign * p[1] * 1e6), std::llround(p[2] * 1e6) }
+      };
+    };
+    for (itk::IdentifierType v = 0; v < X.size(); ++v)
+    {
+      byPosition[key(X[v], 1.0)] = v;
+    }
+    ASSERT_EQ(byPosition.size(), X.size());
+    std::set<std::array<itk::IdentifierType, 4>> tets;
+    for (auto t : model->GetTetrahedra())
+    {
+      std::array<itk::IdentifierType, 4> sorted{ { t[0], t[1], t[2], t[3] } };
+      std::sort(sorted.begin(), sorted.end());
+      tets.insert(sorted);
+    }
+    std::size_t mirrored = 0;
+    for (const auto & t : tets)
+    {
+      std::array<itk::IdentifierType, 4> image;
+      for (unsigned int k = 0; k < 4; ++k)
+      {
+        const auto found = byPosition.find(key(X[t[k]], -1.0));
+        ASSERT_NE(found, byPosition.end()) << "vertex " << t[k] << " has no mirror image";
+        image[k] = found->second;
+      }
+      std::sort(image.begin(), image.end());
+      mirrored += tets.count(image);
+    }
+    if (reflected)
+    {
+      EXPECT_EQ(mirrored, tets.size());
+    }
+    else
+    {
+      EXPECT_LT(mirrored, tets.size() / 10);
+    }
+    // The radial push: endocardial vertices (not the basal rim, not the apex node on the axis) prescribed.
+    const itk::TetrahedralMeshTopology topology(model);
+    using Stiffness = itk::TensorMassStiffness;
+    const auto K = Stiffness::Assemble(
+      topology,
+      X,
+      std::vector<Stiffness::Vector3>(model->GetNumberOfCells(), Stiffness::Vector3::Zero()),
+      std::vector<Stiffness::Material>(model->GetNumberOfCells(), Stiffness::Material::Isotropic(1.0, 0.3)));
+    std::vector<char>               fixed(3 * X.size(), 0);
+    std::vector<Stiffness::Vector3> u(X.size(), Stiffness::Vector3::Zero()), f(X.size(), Stiffness::Vector3::Zero());
+    const int                       endo = static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV);
+    const int                       epi = static_cast<int>(itk::SurfaceTagFlag::Epicardium);
+    const int                       base = static_cast<int>(itk::SurfaceTagFlag::Base);
+    for (itk::IdentifierType v = 0; v < X.size(); ++v)
+    {
+      const int tag = model->GetSurfaceTag(v);
+      if ((tag & endo) && !(tag & base))
+      {
+        const double rho = std::hypot(X[v][0], X[v][1]);
+        if (rho > 1e-9)
+        {
+          u[v] = Stiffness::Vector3(-X[v][0], -X[v][1], 0.0) * (2.0 / rho);
+        }
+        fixed[3 * v] = fixed[3 * v + 1] = fixed[3 * v + 2] = 1;
+      }
+    }
+    Stiffness::SolveStatic(topology, K, f, fixed, u);
+    double turn = 0.0;
+    int    count = 0;
+    for (itk::IdentifierType v = 0; v < X.size(); ++v)
+    {
+      const int    tag = model->GetSurfaceTag(v);
+      const double rho = std::hypot(X[v][0], X[v][1]);
+      if ((tag & epi) && !(tag & base) && rho > 1e-9)
+      {
+        turn += (-X[v][1] * u[v][0] + X[v][0] * u[v][1]) / (rho * rho); // circumferential displacement / radius
+        ++count;
+      }
+    }
+    twist[reflected] = turn / count * 180.0 / itk::Math::pi;
+    std::cout << subdivision << ": " << mirrored << " of " << tets.size()
+              << " tetrahedra mirrored; mean epicardial turn under the radial push " << twist[reflected] << " deg"
+              << std::endl;
   }
-  const long euler = static_cast<long>(topology.GetSurfaceVertices().size()) - static_cast<long>(edgeUse.size()) +
-                     static_cast<long>(topology.GetBoundaryTriangles().size());
-  EXPECT_EQ(euler, 2);
+  EXPECT_LT(std::abs(twist[1]), 1e-9);
+  EXPECT_GT(std::abs(twist[0]), 0.05); // -0.1 degrees: the coupling the reflection removes
 }
 
 TEST(LeftVentricleModelSource, VolumesConvergeToTheAnalyticShellAndCavity)

@@ -38,10 +38,20 @@ public:
     AHA17,
     Levels
   };
+  /** How each grid cell is split into tetrahedra: Kuhn (the same split everywhere) or Reflected (the split mirrored
+   * in every other circumferential sector). */
+  enum class Subdivision
+  {
+    Kuhn,
+    Reflected
+  };
 };
 /** Prints the enumerator as itk::LeftVentricleModelSourceEnums::Zoning::Name (as ITK prints its enumerations). */
 extern DeformableBiomechanicalModels_EXPORT std::ostream &
 operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Zoning value);
+/** Prints the enumerator as itk::LeftVentricleModelSourceEnums::Subdivision::Name. */
+extern DeformableBiomechanicalModels_EXPORT std::ostream &
+operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Subdivision value);
 
 /** \class LeftVentricleModelSource
  * \brief Generic tetrahedral model of the left-ventricular myocardium on the truncated prolate ellipsoid of
@@ -59,7 +69,15 @@ operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Zoning value
  * Mesh: a structured grid of NumberOfLongitudinalLayers x NumberOfCircumferentialSectors x
  * NumberOfTransmuralLayers cells in (theta, phi, wall depth), each split into six tetrahedra by the Kuhn
  * subdivision (conforming, no hanging nodes, also across the phi = 0 seam); at the apex the theta = 0 nodes of
- * each depth are merged into one and the collapsed tetrahedra dropped. Defaults 24 x 24 x 3: 2,308 vertices
+ * each depth are merged into one and the collapsed tetrahedra dropped. The Kuhn split is chiral: every cell is
+ * cut along the same diagonal, so the mesh's stiffness couples radial compression to a twist about the axis
+ * (pushing the endocardium 2 mm inwards turns the epicardium by -0.1 degrees), which a fit whose image forces
+ * are normal to the walls accumulates over its rest-shape updates: tracking a phantom that does not twist, the
+ * Kuhn model turns by -6 degrees at end-systole, the reflected one by 0.4 at most. With Subdivision = Reflected
+ * every other sector's split is
+ * mirrored in phi: still conforming (a face's diagonal depends only on the other two axes), with the same cells
+ * and tetrahedra, and mirror-symmetric about the planes through the axis at the even sector boundaries (for an
+ * even number of sectors), so that no radial load twists it. Defaults 24 x 24 x 3: 2,308 vertices
  * and 10,152 tetrahedra (the paper's size), every tetrahedron positively oriented; with the defaults the
  * smallest dihedral angle is 10.2 degrees and the smallest radius ratio 0.35 (the flat cells next to
  * the apex; the tests bound both).
@@ -89,6 +107,7 @@ public:
   itkTypeMacro(LeftVentricleModelSource, MeshSource);
 
   using ZoningType = LeftVentricleModelSourceEnums::Zoning;
+  using SubdivisionType = LeftVentricleModelSourceEnums::Subdivision;
 
   itkSetMacro(EndocardialShortRadius, double);
   itkGetConstMacro(EndocardialShortRadius, double);
@@ -113,6 +132,9 @@ public:
   itkGetConstMacro(EpicardialHelixAngle, double);
   itkSetEnumMacro(Zoning, ZoningType);
   itkGetEnumMacro(Zoning, ZoningType);
+  /** Kuhn (default) or Reflected; see the class comment. */
+  itkSetEnumMacro(Subdivision, SubdivisionType);
+  itkGetEnumMacro(Subdivision, SubdivisionType);
 
   /** Exact volumes (mm^3) of the smooth geometry: the cavity below the base plane, and the wall. */
   double
@@ -133,17 +155,18 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  double       m_EndocardialShortRadius{ 25.0 };
-  double       m_EndocardialLongRadius{ 50.0 };
-  double       m_EpicardialShortRadius{ 35.0 };
-  double       m_EpicardialLongRadius{ 60.0 };
-  double       m_BaseHeight{ 30.0 };
-  unsigned int m_NumberOfLongitudinalLayers{ 24 };
-  unsigned int m_NumberOfCircumferentialSectors{ 24 };
-  unsigned int m_NumberOfTransmuralLayers{ 3 };
-  double       m_EndocardialHelixAngle{ 60.0 };
-  double       m_EpicardialHelixAngle{ -60.0 };
-  ZoningType   m_Zoning{ ZoningType::AHA17 };
+  double          m_EndocardialShortRadius{ 25.0 };
+  double          m_EndocardialLongRadius{ 50.0 };
+  double          m_EpicardialShortRadius{ 35.0 };
+  double          m_EpicardialLongRadius{ 60.0 };
+  double          m_BaseHeight{ 30.0 };
+  unsigned int    m_NumberOfLongitudinalLayers{ 24 };
+  unsigned int    m_NumberOfCircumferentialSectors{ 24 };
+  unsigned int    m_NumberOfTransmuralLayers{ 3 };
+  double          m_EndocardialHelixAngle{ 60.0 };
+  double          m_EpicardialHelixAngle{ -60.0 };
+  ZoningType      m_Zoning{ ZoningType::AHA17 };
+  SubdivisionType m_Subdivision{ SubdivisionType::Kuhn };
 };
 } // namespace itk
 
