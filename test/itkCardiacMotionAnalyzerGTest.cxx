@@ -19,6 +19,7 @@
 #include "dbmTestHelpers.h"
 #include "dbmTrackingHelpers.h"
 #include "itkCardiacMotionAnalyzer.h"
+#include "itkMath.h"
 
 #include <gtest/gtest.h>
 
@@ -321,6 +322,70 @@ TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
     EXPECT_NEAR(100 * analyzer->GetSummary().Closed.EjectionFraction, 100 * truth, 1.0) << c[0];
     EXPECT_NEAR(analyzer->GetFrameTimes()[1] - analyzer->GetFrameTimes()[0], c[1] / c[2], 1e-9);
   }
+}
+
+TEST(CardiacMotionAnalyzer, AReflectedModelTracksAnUntwistedPhantomWithoutTurning)
+{
+#ifdef DBM_SANITIZED
+  GTEST_SKIP() << "accuracy run of a minute: checked in the optimised build, not under the sanitizers";
+#endif
+  // The phantom without twist, the model split by the reflected (mirror-symmetric) subdivision: at every frame the
+  // mean turn of the endocardium about the fitted ED long axis, on each third of its height, is about zero. The
+  // default Kuhn model turns by -5.8 to -6.8 degrees at ES here (LeftVentricleModelSource's class comment).
+  auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BrightBlood);
+  sequence->GetModifiablePhantom()->SetTwist(0.0);
+  auto analyzer = AnalyzerType::New();
+  analyzer->SetSequence(sequence->GetOutput());
+  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::BrightBlood));
+  analyzer->GetModifiableModelSource()->SetSubdivision(itk::LeftVentricleModelSource::SubdivisionType::Reflected);
+  analyzer->Compute();
+  const auto *                       start = analyzer->GetModel(analyzer->GetModifiableTracker()->GetStartFrame());
+  const itk::TetrahedralMeshTopology topology(start);
+  const auto                         axis = itk::VentricularFunction::ComputeLongAxis(start, topology);
+  const Vector3                      el(axis.Direction[0], axis.Direction[1], axis.Direction[2]);
+  const Vector3                      c(axis.Centre[0], axis.Centre[1], axis.Centre[2]);
+  const int                          endo = static_cast<int>(itk::SurfaceTagFlag::EndocardiumLV);
+  const int                          base = static_cast<int>(itk::SurfaceTagFlag::Base);
+  // The endocardium's height range along the axis, cut in thirds.
+  double low = 1e300, high = -1e300;
+  for (const auto v : topology.GetSurfaceVertices())
+  {
+    const auto p = start->GetPoint(v);
+    if ((start->GetSurfaceTag(v) & endo) && !(start->GetSurfaceTag(v) & base))
+    {
+      const double h = el.dot(Vector3(p[0], p[1], p[2]) - c);
+      low = std::min(low, h);
+      high = std::max(high, h);
+    }
+  }
+  double worst = 0.0;
+  for (unsigned int t = 0; t < analyzer->GetNumberOfFrames(); ++t)
+  {
+    const auto * model = analyzer->GetModel(t);
+    double       turn[3] = { 0.0, 0.0, 0.0 };
+    int          count[3] = { 0, 0, 0 };
+    for (const auto v : topology.GetSurfaceVertices())
+    {
+      if (!(start->GetSurfaceTag(v) & endo) || (start->GetSurfaceTag(v) & base))
+        continue;
+      const auto    p = start->GetPoint(v), q = model->GetPoint(v);
+      const Vector3 X(p[0], p[1], p[2]), x(q[0], q[1], q[2]);
+      const Vector3 r = (X - c) - el * el.dot(X - c), s = (x - c) - el * el.dot(x - c);
+      if (r.norm() < 5.0) // near the axis the angle is ill-defined
+        continue;
+      const int level = std::min(2, static_cast<int>(3.0 * (el.dot(X - c) - low) / (high - low)));
+      turn[level] += std::atan2(el.dot(r.cross(s)), r.dot(s)) * 180.0 / itk::Math::pi;
+      ++count[level];
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      ASSERT_GT(count[k], 0);
+      worst = std::max(worst, std::abs(turn[k] / count[k]));
+    }
+  }
+  std::cout << "untwisted phantom, reflected model: largest mean turn of a third of the endocardium " << worst << " deg"
+            << std::endl;
+  EXPECT_LT(worst, 0.75);
 }
 
 TEST(CardiacMotionAnalyzer, SetsUpBothStagesFromTheInitializer)
