@@ -74,6 +74,8 @@ Usage(const char * name)
     << "  --minimum-wall W   the least myocardium (mm) a match leaves before the wall's other side, so that the\n"
     << "                     endocardium does not take the outer edge of epicardial fat (default: one\n"
     << "                     in-plane pixel; BoundaryPointSearch::MinimumWallThickness)\n"
+    << "  --subdivision S    split of the generic model's cells: kuhn (default) or reflected (mirror-symmetric,\n"
+    << "                     so that the model does not twist as it contracts; LeftVentricleModelSource::Subdivision)\n"
     << "  --rest-shape-updates N  rest-shape updates of each local fit (default 2, see\n"
     << "                     TensorMassDeformableMeshFilter::NumberOfRestShapeUpdates)\n"
     << "  --no-hold-apex     let the cavity's apex pass the apical edge of the most apical slice with cavity\n"
@@ -122,7 +124,7 @@ main(int argc, char * argv[])
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
-  bool        figures = true, holdApex = true, normalizeSlices = true;
+  bool        figures = true, holdApex = true, normalizeSlices = true, reflected = false;
   int         restUpdates = -1;
   for (int i = 1; i < argc; ++i)
   {
@@ -150,6 +152,8 @@ main(int argc, char * argv[])
       weight = dbm_example::ParseNumber(option, value(), 1e-4, 100.0);
     else if (option == "--rest-shape-updates")
       restUpdates = static_cast<int>(dbm_example::ParseCount(option, value(), 0, 20));
+    else if (option == "--subdivision")
+      reflected = dbm_example::ParseChoice(option, value(), { "kuhn", "reflected" }) == 1;
     else if (option == "--minimum-wall")
       minimumWall = dbm_example::ParseNumber(option, value(), 0.0, 100.0);
     else if (option == "--iterations")
@@ -272,6 +276,9 @@ main(int argc, char * argv[])
     analyzer->SetModality(modalityType);
     analyzer->SetSearchExtent(extent);
     analyzer->SetHoldApex(holdApex);
+    analyzer->GetModifiableModelSource()->SetSubdivision(reflected
+                                                           ? itk::LeftVentricleModelSource::SubdivisionType::Reflected
+                                                           : itk::LeftVentricleModelSource::SubdivisionType::Kuhn);
     analyzer->SetNormalizeSliceIntensities(normalizeSlices);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
     analyzer->Initialize();
@@ -378,6 +385,8 @@ main(int argc, char * argv[])
            << "    \"external_weight\": {\"value\": " << deform->GetExternalWeight()
            << ", \"automatic\": " << (weight > 0.0 ? "false" : "true") << "},\n"
            << "    \"iterations\": {\"value\": " << iterations << ", \"automatic\": false},\n"
+           << "    \"subdivision\": {\"value\": \"" << (reflected ? "reflected" : "kuhn")
+           << "\", \"automatic\": false},\n"
            << "    \"hold_apex\": {\"value\": " << (deform->GetHasApexPlane() ? "true" : "false")
            << ", \"automatic\": false},\n"
            << "    \"slice_normalization\": {\"value\": " << (normalizeSlices ? "true" : "false")

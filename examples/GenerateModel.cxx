@@ -42,7 +42,9 @@ Usage(const char * name)
             << "  --zoning Z            aha (the 17 segments, default) or levels (basal, mid, apical, apex)\n"
             << "Mesh:\n"
             << "  --cells L C T         cells along the long axis, around it and through the wall (default 24 24 3;\n"
-            << "                        each cell is six tetrahedra)\n";
+            << "                        each cell is six tetrahedra)\n"
+            << "  --subdivision S       kuhn (the same split in every cell, default) or reflected (mirrored in every\n"
+            << "                        other sector: mirror-symmetric, no twist under a radial load)\n";
 }
 } // namespace
 
@@ -95,6 +97,13 @@ main(int argc, char * argv[])
       source->SetZoning(dbm_example::ParseChoice(option, argv[++i], { "aha", "levels" }) == 0
                           ? itk::LeftVentricleModelSource::ZoningType::AHA17
                           : itk::LeftVentricleModelSource::ZoningType::Levels);
+    }
+    else if (option == "--subdivision")
+    {
+      dbm_example::RequireValues(argc, argv, i, 1);
+      source->SetSubdivision(dbm_example::ParseChoice(option, argv[++i], { "kuhn", "reflected" }) == 0
+                               ? itk::LeftVentricleModelSource::SubdivisionType::Kuhn
+                               : itk::LeftVentricleModelSource::SubdivisionType::Reflected);
     }
     else if (option == "--cells")
     {
