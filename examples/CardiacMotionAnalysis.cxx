@@ -124,7 +124,8 @@ main(int argc, char * argv[])
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
-  bool        figures = true, holdApex = true, normalizeSlices = true, reflected = false;
+  bool        figures = true, holdApex = true, normalizeSlices = true;
+  auto        subdivision = itk::LeftVentricleModelSource::SubdivisionType::Kuhn;
   int         restUpdates = -1;
   for (int i = 1; i < argc; ++i)
   {
@@ -153,7 +154,7 @@ main(int argc, char * argv[])
     else if (option == "--rest-shape-updates")
       restUpdates = static_cast<int>(dbm_example::ParseCount(option, value(), 0, 20));
     else if (option == "--subdivision")
-      reflected = dbm_example::ParseChoice(option, value(), { "kuhn", "reflected" }) == 1;
+      subdivision = dbm_example::ParseSubdivision(option, value());
     else if (option == "--minimum-wall")
       minimumWall = dbm_example::ParseNumber(option, value(), 0.0, 100.0);
     else if (option == "--iterations")
@@ -276,9 +277,7 @@ main(int argc, char * argv[])
     analyzer->SetModality(modalityType);
     analyzer->SetSearchExtent(extent);
     analyzer->SetHoldApex(holdApex);
-    analyzer->GetModifiableModelSource()->SetSubdivision(reflected
-                                                           ? itk::LeftVentricleModelSource::SubdivisionType::Reflected
-                                                           : itk::LeftVentricleModelSource::SubdivisionType::Kuhn);
+    analyzer->GetModifiableModelSource()->SetSubdivision(subdivision);
     analyzer->SetNormalizeSliceIntensities(normalizeSlices);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
     analyzer->Initialize();
@@ -385,7 +384,8 @@ main(int argc, char * argv[])
            << "    \"external_weight\": {\"value\": " << deform->GetExternalWeight()
            << ", \"automatic\": " << (weight > 0.0 ? "false" : "true") << "},\n"
            << "    \"iterations\": {\"value\": " << iterations << ", \"automatic\": false},\n"
-           << "    \"subdivision\": {\"value\": \"" << (reflected ? "reflected" : "kuhn")
+           << "    \"subdivision\": {\"value\": \""
+           << dbm_example::SubdivisionName(analyzer->GetModifiableModelSource()->GetSubdivision())
            << "\", \"automatic\": false},\n"
            << "    \"hold_apex\": {\"value\": " << (deform->GetHasApexPlane() ? "true" : "false")
            << ", \"automatic\": false},\n"

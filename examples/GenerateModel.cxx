@@ -101,9 +101,7 @@ main(int argc, char * argv[])
     else if (option == "--subdivision")
     {
       dbm_example::RequireValues(argc, argv, i, 1);
-      source->SetSubdivision(dbm_example::ParseChoice(option, argv[++i], { "kuhn", "reflected" }) == 0
-                               ? itk::LeftVentricleModelSource::SubdivisionType::Kuhn
-                               : itk::LeftVentricleModelSource::SubdivisionType::Reflected);
+      source->SetSubdivision(dbm_example::ParseSubdivision(option, argv[++i]));
     }
     else if (option == "--cells")
     {

@@ -22,6 +22,7 @@
 // of RegisterModel and DeformModel.
 
 #include "itkBoundaryPointSearch.h"
+#include "itkLeftVentricleModelSource.h"
 
 #include <cmath>
 #include <initializer_list>
@@ -105,6 +106,20 @@ ParseChoice(const std::string & option, const std::string & text, std::initializ
   }
   std::cerr << ")\n";
   ExitOnBadOption();
+}
+
+/** --subdivision's value: kuhn or reflected (LeftVentricleModelSource::Subdivision), and back to its name. */
+inline itk::LeftVentricleModelSource::SubdivisionType
+ParseSubdivision(const std::string & option, const std::string & text)
+{
+  return ParseChoice(option, text, { "kuhn", "reflected" }) == 0
+           ? itk::LeftVentricleModelSource::SubdivisionType::Kuhn
+           : itk::LeftVentricleModelSource::SubdivisionType::Reflected;
+}
+inline const char *
+SubdivisionName(itk::LeftVentricleModelSource::SubdivisionType subdivision)
+{
+  return subdivision == itk::LeftVentricleModelSource::SubdivisionType::Reflected ? "reflected" : "kuhn";
 }
 
 constexpr const char * BoundaryOptionsHelp =
