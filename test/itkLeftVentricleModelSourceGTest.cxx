@@ -60,6 +60,29 @@ CavityVolume(const itk::BiomechanicalModel * model)
 {
   return itk::VentricularFunction::CavityVolume(model, itk::TetrahedralMeshTopology(model));
 }
+// Conforming: the faces used by one tetrahedron only form one closed surface (every edge of it in exactly two of
+// them, Euler characteristic 2); faces split differently from their two sides would add closed pieces inside.
+void
+ExpectConforming(const itk::BiomechanicalModel * model)
+{
+  const itk::TetrahedralMeshTopology                                 topology(model);
+  std::map<std::pair<itk::IdentifierType, itk::IdentifierType>, int> edgeUse;
+  for (const auto & tri : topology.GetBoundaryTriangles())
+  {
+    for (unsigned int e = 0; e < 3; ++e)
+    {
+      const auto a = tri[e], b = tri[(e + 1) % 3];
+      ++edgeUse[{ std::min(a, b), std::max(a, b) }];
+    }
+  }
+  for (const auto & e : edgeUse)
+  {
+    EXPECT_EQ(e.second, 2);
+  }
+  const long euler = static_cast<long>(topology.GetSurfaceVertices().size()) - static_cast<long>(edgeUse.size()) +
+                     static_cast<long>(topology.GetBoundaryTriangles().size());
+  EXPECT_EQ(euler, 2);
+}
 } // namespace
 
 TEST(LeftVentricleModelSource, DefaultModelHasThePapersSizeAndValidTetrahedra)
@@ -86,24 +109,7 @@ TEST(LeftVentricleModelSource, DefaultModelHasThePapersSizeAndValidTetrahedra)
     std::cout << "smallest dihedral angle " << minAngle << " deg, smallest radius ratio " << minRatio << std::endl;
     EXPECT_GT(minAngle, 9.5);
     EXPECT_GT(minRatio, 0.3);
-    // Conforming: a closed surface (every boundary edge in exactly two boundary triangles), Euler characteristic 2.
-    const itk::TetrahedralMeshTopology                                 topology(model);
-    std::map<std::pair<itk::IdentifierType, itk::IdentifierType>, int> edgeUse;
-    for (const auto & tri : topology.GetBoundaryTriangles())
-    {
-      for (unsigned int e = 0; e < 3; ++e)
-      {
-        const auto a = tri[e], b = tri[(e + 1) % 3];
-        ++edgeUse[{ std::min(a, b), std::max(a, b) }];
-      }
-    }
-    for (const auto & e : edgeUse)
-    {
-      EXPECT_EQ(e.second, 2);
-    }
-    const long euler = static_cast<long>(topology.GetSurfaceVertices().size()) - static_cast<long>(edgeUse.size()) +
-                       static_cast<long>(topology.GetBoundaryTriangles().size());
-    EXPECT_EQ(euler, 2);
+    ExpectConforming(model);
   }
 }
 
@@ -208,6 +214,19 @@ TEST(LeftVentricleModelSource, ReflectedSubdivisionIsMirrorSymmetricAndDoesNotTw
   }
   EXPECT_LT(std::abs(twist[1]), 1e-9);
   EXPECT_GT(std::abs(twist[0]), 0.05); // -0.1 degrees: the coupling the reflection removes
+  // An odd number of sectors puts two unmirrored sectors side by side at the seam: still conforming and positive.
+  auto odd = SourceType::New();
+  odd->SetSubdivision(SourceType::SubdivisionType::Reflected);
+  odd->SetNumberOfCircumferentialSectors(23);
+  auto model = Generate(odd);
+  EXPECT_NO_THROW(model->CheckTetrahedra());
+  EXPECT_EQ(model->GetNumberOfCells(), 10152u / 24 * 23);
+  const auto p = itk::TetrahedralMeshTopology::GetPositions(model);
+  for (const auto & t : model->GetTetrahedra())
+  {
+    EXPECT_GT(TetrahedronGeometry::SignedVolume(p[t[0]], p[t[1]], p[t[2]], p[t[3]]), 0.0);
+  }
+  ExpectConforming(model);
 }
 
 TEST(LeftVentricleModelSource, VolumesConvergeToTheAnalyticShellAndCavity)

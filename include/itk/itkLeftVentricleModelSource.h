@@ -74,10 +74,10 @@ operator<<(std::ostream & out, const LeftVentricleModelSourceEnums::Subdivision 
  * (pushing the endocardium 2 mm inwards turns the epicardium by -0.1 degrees), which a fit whose image forces
  * are normal to the walls accumulates over its rest-shape updates: tracking a phantom that does not twist, the
  * Kuhn model turns by -6 degrees at end-systole, the reflected one by 0.4 at most. With Subdivision = Reflected
- * every other sector's split is
- * mirrored in phi: still conforming (a face's diagonal depends only on the other two axes), with the same cells
- * and tetrahedra, and mirror-symmetric about the planes through the axis at the even sector boundaries (for an
- * even number of sectors), so that no radial load twists it. Defaults 24 x 24 x 3: 2,308 vertices
+ * every other sector's split is mirrored in phi: still conforming (a face's diagonal depends only on the other two
+ * axes, also across the seam when the number of sectors is odd), with the same cells and tetrahedra, and
+ * mirror-symmetric about the planes through the axis at the even sector boundaries (for an even number of
+ * sectors), so that no radial load twists it. Defaults 24 x 24 x 3: 2,308 vertices
  * and 10,152 tetrahedra (the paper's size), every tetrahedron positively oriented; with the defaults the
  * smallest dihedral angle is 10.2 degrees and the smallest radius ratio 0.35 (the flat cells next to
  * the apex; the tests bound both).
