@@ -28,7 +28,9 @@
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <random>
 
 namespace
@@ -362,11 +364,96 @@ TEST(MyocardialStrainFilter, HomogeneousDeformationIsExactInEveryTetrahedron)
     << text;
 }
 
+namespace
+{
+// A model of the phantom's own end-diastolic myocardium: circular sections (the phantom's ellipticity must be 1),
+// its radii, placed on its axis; 24 x 24 x 3 cells times refine.
+ModelType::Pointer
+PhantomReferenceModel(const itk::CardiacPhantom * phantom, unsigned int refine)
+{
+  auto source = itk::LeftVentricleModelSource::New();
+  source->SetEndocardialShortRadius(phantom->GetEndocardialShortRadius());
+  source->SetEndocardialLongRadius(phantom->GetEndocardialLongRadius());
+  source->SetEpicardialShortRadius(phantom->GetEpicardialShortRadius());
+  source->SetEpicardialLongRadius(phantom->GetEpicardialLongRadius());
+  source->SetBaseHeight(phantom->GetBaseHeight());
+  source->SetNumberOfLongitudinalLayers(24 * refine);
+  source->SetNumberOfCircumferentialSectors(24 * refine);
+  source->SetNumberOfTransmuralLayers(3 * refine);
+  source->Update();
+  // Frame of the phantom: its axis is z, and the model's x axis is the frame's (any, by symmetry).
+  const auto axis = phantom->GetLongAxis();
+  Vector3    ez(axis[0], axis[1], axis[2]);
+  Vector3    ex = (Vector3::UnitX() - ez * ez.x()).normalized();
+  Vector3    ey = ez.cross(ex);
+  Matrix3    R;
+  R.col(0) = ex;
+  R.col(1) = ey;
+  R.col(2) = ez;
+  const Vector3 centre(phantom->GetCenter()[0], phantom->GetCenter()[1], phantom->GetCenter()[2]);
+  return Transformed(source->GetOutput(), R, centre);
+}
+
+// The largest difference between the strain filter's per-segment means of Err, Ecc, Ell (the deformed model
+// against the reference) and the volume-weighted means of the phantom's exact Green-Lagrange strain at the
+// reference tetrahedra's barycentres, in the same local frame: over segments 1-16, and at the apical cap (17),
+// where the radial and circumferential directions turn about the axis within a tetrahedron.
+std::array<double, 2>
+WorstSegmentMeanError(const ModelType * reference, const ModelType * deformed, const itk::CardiacPhantom * phantom,
+                      double phase)
+{
+  auto filter = itk::MyocardialStrainFilter::New();
+  filter->SetInput(deformed);
+  filter->SetReference(reference);
+  filter->Update();
+  const auto                           frame = filter->GetLongAxis();
+  const Vector3                        el(frame.Direction[0], frame.Direction[1], frame.Direction[2]);
+  const Vector3                        c0(frame.Centre[0], frame.Centre[1], frame.Centre[2]);
+  std::map<int, std::array<double, 4>> exact; // volume-weighted Err, Ecc, Ell and volume per segment
+  const auto                           X = itk::TetrahedralMeshTopology::GetPositions(reference);
+  const auto                           tets = reference->GetTetrahedra();
+  for (itk::IdentifierType c = 0; c < tets.size(); ++c)
+  {
+    ModelType::PointType b;
+    b.Fill(0.0);
+    for (const auto v : tets[c])
+      for (unsigned int d = 0; d < 3; ++d)
+        b[d] += 0.25 * X[v][d];
+    const auto Eexact = phantom->GetGreenLagrangeStrain(b, phase);
+    Matrix3    E;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        E(i, j) = Eexact(i, j);
+    const Vector3 bb(b[0], b[1], b[2]);
+    Vector3       er = (bb - c0) - el * el.dot(bb - c0);
+    er.normalize();
+    const Vector3 ec = el.cross(er);
+    const double  volume =
+      itk::TetrahedronGeometry::SignedVolume(X[tets[c][0]], X[tets[c][1]], X[tets[c][2]], X[tets[c][3]]);
+    auto & e = exact[reference->GetRegionLabel(c)];
+    e[0] += volume * er.dot(E * er);
+    e[1] += volume * ec.dot(E * ec);
+    e[2] += volume * el.dot(E * el);
+    e[3] += volume;
+  }
+  std::array<double, 2> worst{ { 0.0, 0.0 } };
+  for (const auto & s : filter->GetSegmentMeans())
+  {
+    const auto & e = exact[s.first];
+    const double d[3] = { s.second.Radial - e[0] / e[3],
+                          s.second.Circumferential - e[1] / e[3],
+                          s.second.Longitudinal - e[2] / e[3] };
+    for (const double x : d)
+      worst[s.first == 17] = std::max(worst[s.first == 17], std::abs(x));
+  }
+  return worst;
+}
+} // namespace
+
 TEST(MyocardialStrainFilter, ExactPhantomMotionGivesTheExactStrainToTheDiscretisationError)
 {
-  // A model of the phantom's own end-diastolic myocardium (circular sections, its radii, placed on its axis),
-  // each vertex moved by the phantom's exact map to end-systole: the piecewise-constant strain of the linear
-  // tetrahedra against the exact Green-Lagrange strain at the barycentres, in the same local frame.
+  // The phantom's model, each vertex moved by the phantom's exact map to end-systole: the piecewise-constant
+  // strain of the linear tetrahedra against the exact Green-Lagrange strain at the barycentres.
   auto phantom = itk::CardiacPhantom::New();
   phantom->SetEllipticity(1.0);
   phantom->SetPapillaryMuscles(false);
@@ -374,78 +461,97 @@ TEST(MyocardialStrainFilter, ExactPhantomMotionGivesTheExactStrainToTheDiscretis
   double       worstMean[2] = { 0.0, 0.0 };
   for (const unsigned int refine : { 1u, 2u })
   {
-    auto source = itk::LeftVentricleModelSource::New();
-    source->SetEndocardialShortRadius(phantom->GetEndocardialShortRadius());
-    source->SetEndocardialLongRadius(phantom->GetEndocardialLongRadius());
-    source->SetEpicardialShortRadius(phantom->GetEpicardialShortRadius());
-    source->SetEpicardialLongRadius(phantom->GetEpicardialLongRadius());
-    source->SetBaseHeight(phantom->GetBaseHeight());
-    source->SetNumberOfLongitudinalLayers(24 * refine);
-    source->SetNumberOfCircumferentialSectors(24 * refine);
-    source->SetNumberOfTransmuralLayers(3 * refine);
-    source->Update();
-    // Frame of the phantom: its axis is z, and the model's x axis is the frame's (any, by symmetry).
-    const auto axis = phantom->GetLongAxis();
-    Vector3    ez(axis[0], axis[1], axis[2]);
-    Vector3    ex = (Vector3::UnitX() - ez * ez.x()).normalized();
-    Vector3    ey = ez.cross(ex);
-    Matrix3    R;
-    R.col(0) = ex;
-    R.col(1) = ey;
-    R.col(2) = ez;
-    const Vector3 centre(phantom->GetCenter()[0], phantom->GetCenter()[1], phantom->GetCenter()[2]);
-    const auto    reference = Transformed(source->GetOutput(), R, centre);
-    auto          deformed = ModelType::New();
+    const auto reference = PhantomReferenceModel(phantom, refine);
+    auto       deformed = ModelType::New();
     deformed->DeepCopy(reference);
     for (itk::IdentifierType v = 0; v < reference->GetNumberOfPoints(); ++v)
       deformed->SetPoint(v, phantom->MapToPhase(reference->GetPoint(v), phase));
-    auto filter = itk::MyocardialStrainFilter::New();
-    filter->SetInput(deformed);
-    filter->SetReference(reference);
-    filter->Update();
-    const ModelType *                    out = filter->GetOutput();
-    const auto                           frame = filter->GetLongAxis();
-    const Vector3                        el(frame.Direction[0], frame.Direction[1], frame.Direction[2]);
-    const Vector3                        c0(frame.Centre[0], frame.Centre[1], frame.Centre[2]);
-    std::map<int, std::array<double, 4>> exact; // volume-weighted Err, Ecc, Ell and volume per segment
-    const auto                           X = itk::TetrahedralMeshTopology::GetPositions(reference);
-    const auto                           tets = reference->GetTetrahedra();
-    for (itk::IdentifierType c = 0; c < tets.size(); ++c)
-    {
-      ModelType::PointType b;
-      b.Fill(0.0);
-      for (const auto v : tets[c])
-        for (unsigned int d = 0; d < 3; ++d)
-          b[d] += 0.25 * X[v][d];
-      const auto Eexact = phantom->GetGreenLagrangeStrain(b, phase);
-      Matrix3    E;
-      for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int j = 0; j < 3; ++j)
-          E(i, j) = Eexact(i, j);
-      const Vector3 bb(b[0], b[1], b[2]);
-      Vector3       er = (bb - c0) - el * el.dot(bb - c0);
-      er.normalize();
-      const Vector3 ec = el.cross(er);
-      const double  volume =
-        itk::TetrahedronGeometry::SignedVolume(X[tets[c][0]], X[tets[c][1]], X[tets[c][2]], X[tets[c][3]]);
-      auto & e = exact[out->GetRegionLabel(c)];
-      e[0] += volume * er.dot(E * er);
-      e[1] += volume * ec.dot(E * ec);
-      e[2] += volume * el.dot(E * el);
-      e[3] += volume;
-    }
-    for (const auto & s : filter->GetSegmentMeans())
-    {
-      const auto & e = exact[s.first];
-      const double d[3] = { s.second.Radial - e[0] / e[3],
-                            s.second.Circumferential - e[1] / e[3],
-                            s.second.Longitudinal - e[2] / e[3] };
-      for (const double x : d)
-        worstMean[refine - 1] = std::max(worstMean[refine - 1], std::abs(x));
-    }
-    std::cout << "refinement " << refine << ": " << tets.size() << " tetrahedra, largest segment-mean error "
-              << worstMean[refine - 1] << std::endl;
+    const auto worst = WorstSegmentMeanError(reference, deformed, phantom, phase);
+    worstMean[refine - 1] = std::max(worst[0], worst[1]);
+    std::cout << "refinement " << refine << ": " << reference->GetNumberOfCells()
+              << " tetrahedra, largest segment-mean error " << worstMean[refine - 1] << std::endl;
   }
   EXPECT_LT(worstMean[0], 0.02);
   EXPECT_LT(worstMean[1], 0.75 * worstMean[0]); // first order: halving the size about halves the error
+}
+
+TEST(TensorMassStiffness, ElasticWallBetweenExactSurfacesGivesTheExactSegmentStrain)
+{
+  // What the tracker's strain can reach: the phantom's exact motion imposed on the model's surfaces only, and the
+  // wall in between placed by the tracker's elasticity (isotropic, nu = 0.45, rest shape the previous frame's, as
+  // TemporalMeshTracker's PreviousFrame mode: one static solve per frame from end-diastole to end-systole). The
+  // segment means stay within the discretisation error of the exact ones, so a tracked strain further off comes
+  // from where the fit puts the surfaces, not from the elastic model of the wall.
+  auto phantom = itk::CardiacPhantom::New();
+  phantom->SetEllipticity(1.0);
+  phantom->SetPapillaryMuscles(false);
+  const double                       endSystole = phantom->GetEndSystolicPhase();
+  const auto                         reference = PhantomReferenceModel(phantom, 1);
+  const auto                         X0 = itk::TetrahedralMeshTopology::GetPositions(reference);
+  const itk::TetrahedralMeshTopology topology(reference);
+  using Stiffness = itk::TensorMassStiffness;
+  const std::vector<Stiffness::Vector3>  fibres(reference->GetNumberOfCells(), Stiffness::Vector3::Zero());
+  const std::vector<Stiffness::Material> materials(reference->GetNumberOfCells(),
+                                                   Stiffness::Material::Isotropic(1.0, 0.45));
+  std::array<double, 2> worst[2]; // segments 1-16 and the apical cap: the elastic wall, and with the epicardium off
+  for (const double offset : { 0.0, 0.25 })
+  {
+    auto x = X0;
+    for (unsigned int frame = 1; frame <= 5; ++frame)
+    {
+      const double                    phase = endSystole * frame / 5.0;
+      const auto                      K = Stiffness::Assemble(topology, x, fibres, materials);
+      std::vector<char>               fixed(3 * x.size(), 0);
+      std::vector<Stiffness::Vector3> u(x.size(), Stiffness::Vector3::Zero()), f(x.size(), Stiffness::Vector3::Zero());
+      unsigned int                    surface = 0;
+      for (itk::IdentifierType v = 0; v < x.size(); ++v)
+      {
+        const int tag = reference->GetSurfaceTag(v);
+        if (tag == 0)
+        {
+          continue;
+        }
+        auto y = phantom->MapToPhase(X0[v], phase);
+        if (frame == 5 && (tag & static_cast<int>(itk::SurfaceTagFlag::Epicardium)) &&
+            !(tag & static_cast<int>(itk::SurfaceTagFlag::Base)))
+        {
+          // The epicardium placed offset further out, radially from the axis, at end-systole.
+          const auto axis = phantom->GetLongAxis();
+          auto       r = y - phantom->GetCenter();
+          r -= axis * (r * axis);
+          if (r.GetNorm() > 1e-9)
+          {
+            y += r * (offset / r.GetNorm());
+          }
+        }
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          u[v][d] = y[d] - x[v][d];
+          fixed[3 * v + d] = 1;
+        }
+        ++surface;
+      }
+      ASSERT_GT(surface, 0u);
+      ASSERT_LT(surface, x.size()); // an interior to solve for
+      Stiffness::SolveStatic(topology, K, f, fixed, u);
+      for (itk::IdentifierType v = 0; v < x.size(); ++v)
+        for (unsigned int d = 0; d < 3; ++d)
+          x[v][d] += u[v][d];
+    }
+    auto deformed = ModelType::New();
+    deformed->DeepCopy(reference);
+    for (itk::IdentifierType v = 0; v < x.size(); ++v)
+      deformed->SetPoint(v, x[v]);
+    EXPECT_NO_THROW(deformed->CheckTetrahedra());
+    worst[offset > 0.0] = WorstSegmentMeanError(reference, deformed, phantom, endSystole);
+    std::cout << "surfaces exact" << (offset > 0.0 ? ", epicardium 0.25 mm out at end-systole" : "")
+              << ": largest segment-mean error " << worst[offset > 0.0][0] << " (segments 1-16), "
+              << worst[offset > 0.0][1] << " (apical cap)" << std::endl;
+  }
+  // The exact motion on every vertex gives 0.0075 on segments 1-16 and 0.016 on the cap at this size.
+  EXPECT_LT(worst[0][0], 0.015);
+  EXPECT_LT(worst[0][1], 0.035);
+  // A quarter of a millimetre on one surface is most of the 0.03 the tracker is asked for: the budget of the
+  // fit's surfaces.
+  EXPECT_GT(worst[1][0], 0.025);
 }
