@@ -68,6 +68,15 @@ LeftVentricleModelSource::GenerateData()
                                     << " x " << m_NumberOfTransmuralLayers
                                     << " is too coarse (at least 2 x 3 x 1 cells)");
   }
+  // An enumerator cast from an integer is not one of the values: say so rather than treat it as a default.
+  if (m_Zoning != ZoningType::AHA17 && m_Zoning != ZoningType::Levels)
+  {
+    itkExceptionMacro("zoning " << static_cast<int>(m_Zoning) << " is not AHA17 or Levels");
+  }
+  if (m_Subdivision != SubdivisionType::Kuhn && m_Subdivision != SubdivisionType::Reflected)
+  {
+    itkExceptionMacro("subdivision " << static_cast<int>(m_Subdivision) << " is not Kuhn or Reflected");
+  }
   const unsigned int nTheta = m_NumberOfLongitudinalLayers;
   const unsigned int nPhi = m_NumberOfCircumferentialSectors;
   const unsigned int nWall = m_NumberOfTransmuralLayers;

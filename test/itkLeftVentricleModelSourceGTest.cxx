@@ -362,4 +362,12 @@ TEST(LeftVentricleModelSource, BadParametersGiveClearErrors)
   source->SetNumberOfCircumferentialSectors(2);
   text = dbm_test::ExceptionText([&] { source->Update(); });
   EXPECT_NE(text.find("too coarse"), std::string::npos) << text;
+  source = SourceType::New();
+  source->SetSubdivision(static_cast<SourceType::SubdivisionType>(7));
+  text = dbm_test::ExceptionText([&] { source->Update(); });
+  EXPECT_NE(text.find("subdivision 7 is not Kuhn or Reflected"), std::string::npos) << text;
+  source = SourceType::New();
+  source->SetZoning(static_cast<SourceType::ZoningType>(5));
+  text = dbm_test::ExceptionText([&] { source->Update(); });
+  EXPECT_NE(text.find("zoning 5 is not AHA17 or Levels"), std::string::npos) << text;
 }
