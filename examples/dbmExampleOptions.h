@@ -108,18 +108,19 @@ ParseChoice(const std::string & option, const std::string & text, std::initializ
   ExitOnBadOption();
 }
 
-/** --subdivision's value: kuhn or reflected (LeftVentricleModelSource::Subdivision), and back to its name. */
+/** --subdivision's names, in the order of LeftVentricleModelSource::Subdivision's enumerators. */
+constexpr const char * SubdivisionNames[] = { "kuhn", "reflected" };
 inline itk::LeftVentricleModelSource::SubdivisionType
 ParseSubdivision(const std::string & option, const std::string & text)
 {
-  return ParseChoice(option, text, { "kuhn", "reflected" }) == 0
-           ? itk::LeftVentricleModelSource::SubdivisionType::Kuhn
-           : itk::LeftVentricleModelSource::SubdivisionType::Reflected;
+  return static_cast<itk::LeftVentricleModelSource::SubdivisionType>(
+    ParseChoice(option, text, { SubdivisionNames[0], SubdivisionNames[1] }));
 }
 inline const char *
 SubdivisionName(itk::LeftVentricleModelSource::SubdivisionType subdivision)
 {
-  return subdivision == itk::LeftVentricleModelSource::SubdivisionType::Reflected ? "reflected" : "kuhn";
+  const auto index = static_cast<unsigned int>(subdivision);
+  return index < 2 ? SubdivisionNames[index] : "invalid";
 }
 
 constexpr const char * BoundaryOptionsHelp =
