@@ -60,11 +60,18 @@ CavityVolume(const itk::BiomechanicalModel * model)
 {
   return itk::VentricularFunction::CavityVolume(model, itk::TetrahedralMeshTopology(model));
 }
-// Conforming: the faces used by one tetrahedron only form one closed surface (every edge of it in exactly two of
-// them, Euler characteristic 2); faces split differently from their two sides would add closed pieces inside.
+// Valid (CheckTetrahedra, and every signed volume positive, computed here) and conforming: the faces used by one
+// tetrahedron only form one closed surface (every edge of it in exactly two of them, Euler characteristic 2);
+// faces split differently from their two sides would add closed pieces inside.
 void
-ExpectConforming(const itk::BiomechanicalModel * model)
+ExpectValidAndConforming(const itk::BiomechanicalModel * model)
 {
+  EXPECT_NO_THROW(model->CheckTetrahedra());
+  const auto p = itk::TetrahedralMeshTopology::GetPositions(model);
+  for (const auto & t : model->GetTetrahedra())
+  {
+    EXPECT_GT(TetrahedronGeometry::SignedVolume(p[t[0]], p[t[1]], p[t[2]], p[t[3]]), 0.0);
+  }
   const itk::TetrahedralMeshTopology                                 topology(model);
   std::map<std::pair<itk::IdentifierType, itk::IdentifierType>, int> edgeUse;
   for (const auto & tri : topology.GetBoundaryTriangles())
@@ -96,12 +103,11 @@ TEST(LeftVentricleModelSource, DefaultModelHasThePapersSizeAndValidTetrahedra)
     auto model = Generate(source);
     EXPECT_EQ(model->GetNumberOfPoints(), 2308u);
     EXPECT_EQ(model->GetNumberOfCells(), 10152u);
-    EXPECT_NO_THROW(model->CheckTetrahedra());
+    ExpectValidAndConforming(model);
     const auto p = itk::TetrahedralMeshTopology::GetPositions(model);
     double     minAngle = 180.0, minRatio = 1.0;
     for (const auto & t : model->GetTetrahedra())
     {
-      EXPECT_GT(TetrahedronGeometry::SignedVolume(p[t[0]], p[t[1]], p[t[2]], p[t[3]]), 0.0);
       minAngle = std::min(minAngle, TetrahedronGeometry::MinimumDihedralAngle(p[t[0]], p[t[1]], p[t[2]], p[t[3]]));
       minRatio = std::min(minRatio, TetrahedronGeometry::RadiusRatio(p[t[0]], p[t[1]], p[t[2]], p[t[3]]));
     }
@@ -109,7 +115,6 @@ TEST(LeftVentricleModelSource, DefaultModelHasThePapersSizeAndValidTetrahedra)
     std::cout << "smallest dihedral angle " << minAngle << " deg, smallest radius ratio " << minRatio << std::endl;
     EXPECT_GT(minAngle, 9.5);
     EXPECT_GT(minRatio, 0.3);
-    ExpectConforming(model);
   }
 }
 
@@ -219,14 +224,8 @@ TEST(LeftVentricleModelSource, ReflectedSubdivisionIsMirrorSymmetricAndDoesNotTw
   odd->SetSubdivision(SourceType::SubdivisionType::Reflected);
   odd->SetNumberOfCircumferentialSectors(23);
   auto model = Generate(odd);
-  EXPECT_NO_THROW(model->CheckTetrahedra());
   EXPECT_EQ(model->GetNumberOfCells(), 10152u / 24 * 23);
-  const auto p = itk::TetrahedralMeshTopology::GetPositions(model);
-  for (const auto & t : model->GetTetrahedra())
-  {
-    EXPECT_GT(TetrahedronGeometry::SignedVolume(p[t[0]], p[t[1]], p[t[2]], p[t[3]]), 0.0);
-  }
-  ExpectConforming(model);
+  ExpectValidAndConforming(model);
 }
 
 TEST(LeftVentricleModelSource, VolumesConvergeToTheAnalyticShellAndCavity)
