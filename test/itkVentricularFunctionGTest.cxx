@@ -394,6 +394,17 @@ PhantomReferenceModel(const itk::CardiacPhantom * phantom, unsigned int refine)
   return Transformed(source->GetOutput(), R, centre);
 }
 
+// A copy of the model with its vertices at x.
+ModelType::Pointer
+WithPositions(const ModelType * model, const std::vector<itk::Point<double, 3>> & x)
+{
+  auto out = ModelType::New();
+  out->DeepCopy(model);
+  for (itk::IdentifierType v = 0; v < x.size(); ++v)
+    out->SetPoint(v, x[v]);
+  return out;
+}
+
 // The largest difference between the strain filter's per-segment means of Err, Ecc, Ell (the deformed model
 // against the reference) and the volume-weighted means of the phantom's exact Green-Lagrange strain at the
 // reference tetrahedra's barycentres, in the same local frame: over segments 1-16, and at the apical cap (17),
@@ -462,11 +473,10 @@ TEST(MyocardialStrainFilter, ExactPhantomMotionGivesTheExactStrainToTheDiscretis
   for (const unsigned int refine : { 1u, 2u })
   {
     const auto reference = PhantomReferenceModel(phantom, refine);
-    auto       deformed = ModelType::New();
-    deformed->DeepCopy(reference);
-    for (itk::IdentifierType v = 0; v < reference->GetNumberOfPoints(); ++v)
-      deformed->SetPoint(v, phantom->MapToPhase(reference->GetPoint(v), phase));
-    const auto worst = WorstSegmentMeanError(reference, deformed, phantom, phase);
+    auto       x = itk::TetrahedralMeshTopology::GetPositions(reference);
+    for (auto & p : x)
+      p = phantom->MapToPhase(p, phase);
+    const auto worst = WorstSegmentMeanError(reference, WithPositions(reference, x), phantom, phase);
     worstMean[refine - 1] = std::max(worst[0], worst[1]);
     std::cout << "refinement " << refine << ": " << reference->GetNumberOfCells()
               << " tetrahedra, largest segment-mean error " << worstMean[refine - 1] << std::endl;
@@ -493,10 +503,12 @@ TEST(TensorMassStiffness, ElasticWallBetweenExactSurfacesGivesTheExactSegmentStr
   const std::vector<Stiffness::Vector3>  fibres(reference->GetNumberOfCells(), Stiffness::Vector3::Zero());
   const std::vector<Stiffness::Material> materials(reference->GetNumberOfCells(),
                                                    Stiffness::Material::Isotropic(1.0, 0.45));
+  const auto                             axis = phantom->GetLongAxis();
   std::array<double, 2> worst[2]; // segments 1-16 and the apical cap: the elastic wall, and with the epicardium off
-  for (const double offset : { 0.0, 0.25 })
+  for (const unsigned int off : { 0u, 1u })
   {
-    auto x = X0;
+    const double offset = 0.25 * off; // mm
+    auto         x = X0;
     for (unsigned int frame = 1; frame <= 5; ++frame)
     {
       const double                    phase = endSystole * frame / 5.0;
@@ -516,8 +528,7 @@ TEST(TensorMassStiffness, ElasticWallBetweenExactSurfacesGivesTheExactSegmentStr
             !(tag & static_cast<int>(itk::SurfaceTagFlag::Base)))
         {
           // The epicardium placed offset further out, radially from the axis, at end-systole.
-          const auto axis = phantom->GetLongAxis();
-          auto       r = y - phantom->GetCenter();
+          auto r = y - phantom->GetCenter();
           r -= axis * (r * axis);
           if (r.GetNorm() > 1e-9)
           {
@@ -538,15 +549,12 @@ TEST(TensorMassStiffness, ElasticWallBetweenExactSurfacesGivesTheExactSegmentStr
         for (unsigned int d = 0; d < 3; ++d)
           x[v][d] += u[v][d];
     }
-    auto deformed = ModelType::New();
-    deformed->DeepCopy(reference);
-    for (itk::IdentifierType v = 0; v < x.size(); ++v)
-      deformed->SetPoint(v, x[v]);
+    const auto deformed = WithPositions(reference, x);
     EXPECT_NO_THROW(deformed->CheckTetrahedra());
-    worst[offset > 0.0] = WorstSegmentMeanError(reference, deformed, phantom, endSystole);
-    std::cout << "surfaces exact" << (offset > 0.0 ? ", epicardium 0.25 mm out at end-systole" : "")
-              << ": largest segment-mean error " << worst[offset > 0.0][0] << " (segments 1-16), "
-              << worst[offset > 0.0][1] << " (apical cap)" << std::endl;
+    worst[off] = WorstSegmentMeanError(reference, deformed, phantom, endSystole);
+    std::cout << "surfaces exact" << (off ? ", epicardium 0.25 mm out at end-systole" : "")
+              << ": largest segment-mean error " << worst[off][0] << " (segments 1-16), " << worst[off][1]
+              << " (apical cap)" << std::endl;
   }
   // The exact motion on every vertex gives 0.0075 on segments 1-16 and 0.016 on the cap at this size.
   EXPECT_LT(worst[0][0], 0.015);
