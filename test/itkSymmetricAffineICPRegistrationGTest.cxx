@@ -216,6 +216,77 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
             std::string::npos);
 }
 
+TEST(BoundaryPointSearch, DropsAMatchItsNeighboursDoNotSee)
+{
+  // The cube model in a step at |x|_inf = 18 mm, except for a pocket (6 x 6 mm across) in front of the face vertex
+  // (15, 5, 5), where the step lies at x = 24: that vertex's profile sees a lone edge 6 mm beyond the one its
+  // neighbours see (all their matches lie on the plane x = 18), on a 1 mm grid.
+  auto                               model = CubeModel(3);
+  const auto                         image = GridImage([](const ImageType::PointType & p) {
+    const double r = std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
+    const bool   pocket = p[0] > 0.0 && std::abs(p[1] - 5.0) < 3.0 && std::abs(p[2] - 5.0) < 3.0;
+    return 100.0 + 700.0 * Step(r - (pocket ? 24.0 : 18.0));
+  });
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         rest = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                         normals = topology.ComputeVertexNormals(rest);
+  auto                               search = SearchType::New();
+  auto                               p = RisingEdge(10.0);
+  EXPECT_EQ(p.NeighbourhoodTolerance, 0.0); // off by default
+  search->SetSurfaceParameters(Surface::Epicardium, p);
+  const auto target = search->Bind(image, model, topology);
+  const auto isVertex = [&](itk::IdentifierType v, double x, double y, double z) {
+    return rest[v].EuclideanDistanceTo(ModelType::PointType(std::array<double, 3>{ { x, y, z } }.data())) < 1e-9;
+  };
+  // A face vertex moved 5 mm into the cube: its match is 8 mm away, but on its neighbours' plane, so it stays.
+  auto positions = rest;
+  for (itk::IdentifierType v = 0; v < positions.size(); ++v)
+  {
+    if (isVertex(v, 15.0, -5.0, -5.0))
+    {
+      positions[v][0] = 10.0;
+    }
+  }
+  // Each case: the tolerance (spacings along the normal), whether the pocket vertex keeps its match at 9 mm.
+  for (const auto & c : { std::make_pair(0.0, true), std::make_pair(3.0, false), std::make_pair(7.0, true) })
+  {
+    p.NeighbourhoodTolerance = c.first;
+    search->SetSurfaceParameters(Surface::Epicardium, p);
+    const auto   matches = search->Search(target, positions, normals);
+    unsigned int checked = 0;
+    for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      const auto v = target.SurfaceVertices[s];
+      if (!FaceCentre(rest[v]))
+      {
+        continue;
+      }
+      ++checked;
+      if (isVertex(v, 15.0, 5.0, 5.0))
+      {
+        EXPECT_EQ(matches[s].Found, c.second) << "tolerance " << c.first;
+        if (c.second)
+        {
+          EXPECT_NEAR(matches[s].Distance, 9.0, 0.05) << "tolerance " << c.first;
+        }
+        continue;
+      }
+      // Every other face vertex keeps its match on the step, the moved one too (its neighbours see the same plane;
+      // the pocket shifts a neighbour's mean by 6 mm / (number of neighbours)).
+      ASSERT_TRUE(matches[s].Found) << "vertex " << v << ", tolerance " << c.first;
+      EXPECT_NEAR(matches[s].Distance, isVertex(v, 15.0, -5.0, -5.0) ? 8.0 : 3.0, 0.05)
+        << "vertex " << v << ", tolerance " << c.first;
+    }
+    EXPECT_EQ(checked, 6u * 4u);
+  }
+  p.NeighbourhoodTolerance = -1.0;
+  search->SetSurfaceParameters(Surface::Epicardium, p);
+  EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(target, rest, normals); })
+              .find("neighbourhood tolerance -1 of the itk::BoundaryPointSearchEnums::SurfaceClass::Epicardium must be "
+                    "non-negative"),
+            std::string::npos);
+}
+
 TEST(BoundaryPointSearch, MatchesDoNotCrossTheWall)
 {
   // A wall 6 mm thick (z from -3 to 3; the face z = -3 is endocardium, normal -z) in an image of layers along z:

@@ -72,6 +72,15 @@ operator<<(std::ostream & out, const BoundaryPointSearchEnums::SurfaceClass valu
  * the model deforms). Otherwise an endocardium whose myocardium is thin next to bright fat takes the fat's outer
  * edge, which has the endocardium's polarity, and the wall collapses onto the epicardium.
  *
+ * A match can be checked against its surface neighbours' (an addition to the paper; per surface,
+ * SurfaceParameters::NeighbourhoodTolerance, off by default): it is dropped when it lies farther along the vertex
+ * normal from the mean of its neighbours' matches (the vertices sharing a boundary triangle with it, on the same
+ * kind of surface, at least two of them matched) than that many times the image's spacing along the normal. That
+ * is a lone edge beyond the surface the neighbours see, which pulls one vertex into a spike the elasticity does
+ * not hold (measured on the bFFE phantom: with one seed of its noise an epicardial vertex rose 11 mm over
+ * systole). A smooth surface sampled at the mesh's resolution departs from its neighbours' mean by much less than
+ * a few spacings; at a sharp corner of the model it does not, so matches there may be dropped.
+ *
  * Parameters depend on the kind of surface, read from the model's SurfaceTag (LV endocardium, RV
  * endocardium, epicardium, base, untagged), since the profile across the endocardium and across the
  * epicardium differ; a vertex on the basal rim counts as base. Per anatomical region (the RegionLabel of
@@ -118,6 +127,9 @@ public:
     double GradientThreshold{ 0.0 }; // |dI/ds| in intensity per mm
     int    GradientSign{ 0 };        // +1: intensity rises going outward along n, -1: falls, 0: either
     double Weight{ 1.0 };
+    // A match is dropped when it lies farther along the vertex normal from the mean of its neighbours' matches
+    // than this many times the image's spacing along the normal; 0: no check (see the class comment).
+    double NeighbourhoodTolerance{ 0.0 };
   };
   struct RegionParameters
   {
@@ -186,6 +198,8 @@ public:
     // Per surface vertex, where the ray along -n leaves the model (searched within the largest extent, at the
     // positions given to Bind): the wall's other side.
     std::vector<TetrahedralMeshTopology::WallCrossing> Wall;
+    // Per surface vertex, its neighbours on the same kind of surface (indices into SurfaceVertices).
+    std::vector<std::vector<SizeValueType>> Neighbours;
   };
 
   /** Bind the search to an image (non-empty, with a finite value) and a model. */

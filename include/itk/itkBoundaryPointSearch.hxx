@@ -25,7 +25,9 @@
 #include "itkMultiThreaderBase.h"
 #include "itkNumericTraits.h"
 
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace itk
 {
@@ -82,6 +84,32 @@ BoundaryPointSearch<TImage>::Bind(const ImageType * image, const BiomechanicalMo
     }
     target.VertexRegion[s] = range.first == range.second ? 0 : label;
   }
+  // Surface neighbours of the same class, from the boundary triangles (each edge once per side).
+  std::unordered_map<IdentifierType, SizeValueType> surfaceIndex;
+  for (SizeValueType s = 0; s < target.SurfaceVertices.size(); ++s)
+  {
+    surfaceIndex.emplace(target.SurfaceVertices[s], s);
+  }
+  target.Neighbours.resize(target.SurfaceVertices.size());
+  for (const auto & triangle : topology.GetBoundaryTriangles())
+  {
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      const auto i = surfaceIndex.find(triangle[a]);
+      const auto j = surfaceIndex.find(triangle[(a + 1) % 3]);
+      if (i != surfaceIndex.end() && j != surfaceIndex.end() &&
+          target.VertexSurface[i->second] == target.VertexSurface[j->second])
+      {
+        target.Neighbours[i->second].push_back(j->second);
+        target.Neighbours[j->second].push_back(i->second);
+      }
+    }
+  }
+  for (auto & list : target.Neighbours)
+  {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
   // The wall's other side of each searching vertex, within the farthest any scan can reach into the wall.
   double reach = 0.0, regionScale = 1.0;
   for (const auto & r : m_Regions)
@@ -134,6 +162,15 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     itkExceptionMacro("inside offset " << m_InsideOffset
                                        << " mm must be non-negative (it is read on the model's side)");
   }
+  for (unsigned int c = 0; c < NumberOfSurfaceClasses; ++c)
+  {
+    if (!(m_Surface[c].NeighbourhoodTolerance >= 0.0))
+    {
+      itkExceptionMacro("neighbourhood tolerance " << m_Surface[c].NeighbourhoodTolerance << " of the "
+                                                   << static_cast<SurfaceClass>(c)
+                                                   << " must be non-negative (spacings along the normal; 0: no check)");
+    }
+  }
   // Where the model is now (after any initial transform): outside the image, nothing could be found.
   std::vector<PointType> surface;
   surface.reserve(target.SurfaceVertices.size());
@@ -173,11 +210,8 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
   {
     smallest = std::min(smallest, static_cast<double>(spacing[i]));
   }
-  const auto resolution = [&](const VectorType & n) {
-    if (!m_AnisotropyWeighting)
-    {
-      return 1.0;
-    }
+  // The square of the image's sampling spacing along n, sum_i (n . d_i)^2 h_i^2.
+  const auto squaredSpacingAlong = [&](const VectorType & n) {
     double along = 0.0;
     for (unsigned int i = 0; i < ImageType::ImageDimension; ++i)
     {
@@ -188,6 +222,14 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       }
       along += c * c * spacing[i] * spacing[i];
     }
+    return along;
+  };
+  const auto resolution = [&](const VectorType & n) {
+    if (!m_AnisotropyWeighting)
+    {
+      return 1.0;
+    }
+    const double along = squaredSpacingAlong(n);
     return along > 0.0 ? smallest * smallest / along : 1.0;
   };
   // Trilinear interpolation straight from the buffer, with the arithmetic of ITK's LinearInterpolateImageFunction
@@ -408,6 +450,44 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       }
     },
     nullptr);
+  if (target.Neighbours.size() == matches.size())
+  {
+    // Decided on the matches as found, then applied, so that the order of the vertices does not matter.
+    std::vector<char> lone(matches.size(), 0);
+    for (SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      const double factor = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])].NeighbourhoodTolerance;
+      if (!matches[s].Found || !(factor > 0.0))
+      {
+        continue;
+      }
+      VectorType   mean;
+      unsigned int count = 0;
+      mean.Fill(0.0);
+      for (const SizeValueType j : target.Neighbours[s])
+      {
+        if (matches[j].Found)
+        {
+          mean += matches[j].Point.GetVectorFromOrigin();
+          ++count;
+        }
+      }
+      if (count < 2)
+      {
+        continue;
+      }
+      const VectorType & n = normals[target.SurfaceVertices[s]];
+      const double       tolerance = factor * std::sqrt(squaredSpacingAlong(n));
+      lone[s] = std::abs((matches[s].Point.GetVectorFromOrigin() - mean / count) * n) > tolerance;
+    }
+    for (SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      if (lone[s])
+      {
+        matches[s] = Match();
+      }
+    }
+  }
   return matches;
 }
 
@@ -462,7 +542,7 @@ BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
     const auto & p = m_Surface[c];
     os << indent << names[c] << ": extent " << p.Extent << " mm, inside [" << p.InsideMinimum << ", " << p.InsideMaximum
        << "], gradient >= " << p.GradientThreshold << " sign " << p.GradientSign << ", weight " << p.Weight
-       << std::endl;
+       << ", neighbourhood tolerance " << p.NeighbourhoodTolerance << std::endl;
   }
   os << indent << "AnisotropyWeighting: " << m_AnisotropyWeighting << std::endl;
   os << indent << "ProfileSmoothing: " << m_ProfileSmoothing
