@@ -71,6 +71,9 @@ Usage(const char * name)
     << "  --weight W         external-force weight of the local fit, relative to the stiffness (default 0.2\n"
     << "                     at 1.5 mm in-plane or finer, 0.2 x 1.5 / spacing on coarser grids)\n"
     << "  --iterations N     step cap of each local fit (default 1000)\n"
+    << "  --epicardial-neighbourhood-tolerance T  drop an epicardial match farther than T image spacings along\n"
+    << "                     the normal from its neighbours' matches (default 0: off; 4 holds lone spikes;\n"
+    << "                     CardiacMotionAnalyzer::EpicardialNeighbourhoodTolerance)\n"
     << "  --minimum-wall W   the least myocardium (mm) a match leaves before the wall's other side, so that the\n"
     << "                     endocardium does not take the outer edge of epicardial fat (default: one\n"
     << "                     in-plane pixel; BoundaryPointSearch::MinimumWallThickness)\n"
@@ -122,7 +125,7 @@ main(int argc, char * argv[])
 {
   std::string input, outputDirectory, series, phantomPreset, noise = "rician";
   std::string modality;
-  double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0;
+  double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0, neighbourhood = 0.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
   bool        figures = true, holdApex = true, normalizeSlices = true;
   auto        subdivision = itk::LeftVentricleModelSource::SubdivisionType::Kuhn;
@@ -155,6 +158,8 @@ main(int argc, char * argv[])
       restUpdates = static_cast<int>(dbm_example::ParseCount(option, value(), 0, 20));
     else if (option == "--subdivision")
       subdivision = dbm_example::ParseSubdivision(option, value());
+    else if (option == "--epicardial-neighbourhood-tolerance")
+      neighbourhood = dbm_example::ParseNumber(option, value(), 0.0, 1000.0);
     else if (option == "--minimum-wall")
       minimumWall = dbm_example::ParseNumber(option, value(), 0.0, 100.0);
     else if (option == "--iterations")
@@ -276,6 +281,7 @@ main(int argc, char * argv[])
     analyzer->SetSequence(sequence);
     analyzer->SetModality(modalityType);
     analyzer->SetSearchExtent(extent);
+    analyzer->SetEpicardialNeighbourhoodTolerance(neighbourhood);
     analyzer->SetHoldApex(holdApex);
     analyzer->GetModifiableModelSource()->SetSubdivision(subdivision);
     analyzer->SetNormalizeSliceIntensities(normalizeSlices);
@@ -378,6 +384,8 @@ main(int argc, char * argv[])
                                        : "true")
            << "},\n"
            << "    \"search_extent_mm\": {\"value\": " << extent << ", \"automatic\": false},\n"
+           << "    \"epicardial_neighbourhood_tolerance\": {\"value\": " << neighbourhood
+           << ", \"automatic\": false},\n"
            << "    \"minimum_wall_mm\": {\"value\": "
            << deform->GetModifiableBoundarySearch()->GetMinimumWallThickness()
            << ", \"automatic\": " << (minimumWall >= 0.0 ? "false" : "true") << "},\n"

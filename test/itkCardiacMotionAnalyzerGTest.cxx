@@ -438,6 +438,18 @@ TEST(CardiacMotionAnalyzer, UsageErrorsAreExplained)
   analyzer->SetSequence(sequence->GetOutput());
   analyzer->SetSearchExtent(-1.0);
   EXPECT_NE(dbm_test::ExceptionText([&] { analyzer->Initialize(); }).find("search extent -1"), std::string::npos);
+  analyzer->SetSearchExtent(10.0);
+  analyzer->SetEpicardialNeighbourhoodTolerance(-2.0);
+  EXPECT_NE(dbm_test::ExceptionText([&] { analyzer->Initialize(); }).find("epicardial neighbourhood tolerance -2"),
+            std::string::npos);
+  // A valid tolerance reaches the local fit's epicardial search, and only that surface's.
+  using SurfaceClass = AnalyzerType::TrackerType::DeformableFilterType::SearchType::SurfaceClass;
+  analyzer->SetEpicardialNeighbourhoodTolerance(4.0);
+  analyzer->Initialize();
+  const auto * search =
+    analyzer->GetModifiableTracker()->GetModifiableDeformableFilter()->GetModifiableBoundarySearch();
+  EXPECT_EQ(search->GetSurfaceParameters(SurfaceClass::Epicardium).NeighbourhoodTolerance, 4.0);
+  EXPECT_EQ(search->GetSurfaceParameters(SurfaceClass::EndocardiumLV).NeighbourhoodTolerance, 0.0);
 }
 
 namespace

@@ -88,6 +88,13 @@ public:
   /** Search distance of the local fit along the normals, mm (default 10; the ICP searches twice as far). */
   itkSetMacro(SearchExtent, double);
   itkGetConstMacro(SearchExtent, double);
+  /** The local fit drops an epicardial match that lies farther along the normal from its surface neighbours'
+   * matches than this many image spacings along the normal (BoundaryPointSearch::SurfaceParameters::
+   * NeighbourhoodTolerance; default 0: no check). Off by default: 4 held an epicardial vertex that otherwise rose
+   * 11 mm into a spike on one noise seed of the bFFE phantom, but on the default phantom it leaves one fit at its
+   * step cap and the black-blood cycle closes 3.3 mm apart instead of 2.9 (README, Boundary search). */
+  itkSetMacro(EpicardialNeighbourhoodTolerance, double);
+  itkGetConstMacro(EpicardialNeighbourhoodTolerance, double);
   /** Bound the cavity's apex by the initialiser's apex plane (the apical edge of the most apical slice with
    * cavity; SymmetricAffineICPRegistration::SetApexPlane, TensorMassDeformableMeshFilter::SetApexPlane) in the
    * start-frame registration and in every fit (default on). Without it the apical vertices, which see no image
@@ -220,6 +227,7 @@ private:
   typename SequenceType::ConstPointer     m_Sequence;
   ModalityType                            m_Modality{ ModalityType::BrightBloodMR };
   double                                  m_SearchExtent{ 10.0 };
+  double                                  m_EpicardialNeighbourhoodTolerance{ 0.0 };
   bool                                    m_HoldApex{ true };
   bool                                    m_NormalizeSliceIntensities{ true };
   ModelType::ConstPointer                 m_StartModel;

@@ -48,6 +48,11 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   {
     itkExceptionMacro("search extent " << m_SearchExtent << " mm must be positive");
   }
+  if (!(m_EpicardialNeighbourhoodTolerance >= 0.0) || !std::isfinite(m_EpicardialNeighbourhoodTolerance))
+  {
+    itkExceptionMacro("epicardial neighbourhood tolerance " << m_EpicardialNeighbourhoodTolerance
+                                                            << " must be non-negative and finite (spacings; 0: off)");
+  }
   m_Initializer->SetSequence(m_Sequence);
   m_Initializer->SetModality(m_Modality);
   // Compute() brings the sequence's information up to date (its size may be unknown before, when streamed).
@@ -101,6 +106,13 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   registration->SetMaximumIterationsPerStage(100);
   auto * deform = m_Tracker->GetModifiableDeformableFilter();
   m_Initializer->ConfigureBoundarySearch(deform->GetModifiableBoundarySearch(), m_SearchExtent);
+  {
+    using SurfaceClass = typename TrackerType::DeformableFilterType::SearchType::SurfaceClass;
+    auto * search = deform->GetModifiableBoundarySearch();
+    auto   epicardium = search->GetSurfaceParameters(SurfaceClass::Epicardium);
+    epicardium.NeighbourhoodTolerance = m_EpicardialNeighbourhoodTolerance;
+    search->SetSurfaceParameters(SurfaceClass::Epicardium, epicardium);
+  }
   // Relative to the local stiffness: strong enough to follow the walls at cine MR's in-plane resolution
   // (1.5 mm or finer); on coarser grids a match is less certain, in proportion to the voxel, and weighs less
   // (on the 4.5 mm SPECT phantom 0.2 gives an EF 1.8 points high, 0.067 within 0.4).
@@ -328,6 +340,7 @@ CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) co
   using namespace print_helper;
   Superclass::PrintSelf(os, indent);
   os << indent << "SearchExtent: " << m_SearchExtent << " mm" << std::endl;
+  os << indent << "EpicardialNeighbourhoodTolerance: " << m_EpicardialNeighbourhoodTolerance << std::endl;
   os << indent << "HoldApex: " << m_HoldApex << std::endl;
   os << indent << "NormalizeSliceIntensities: " << m_NormalizeSliceIntensities << std::endl;
   os << indent << "SliceIntensityScales: " << m_Normalization->GetScales() << std::endl;
