@@ -90,9 +90,9 @@ public:
   itkGetConstMacro(SearchExtent, double);
   /** The local fit drops an epicardial match that lies farther along the normal from its surface neighbours'
    * matches than this many image spacings along the normal (BoundaryPointSearch::SurfaceParameters::
-   * NeighbourhoodTolerance; default 0: no check). Off by default: 4 held an epicardial vertex that otherwise rose
-   * 11 mm into a spike on one noise seed of the bFFE phantom, but on the default phantom it leaves one fit at its
-   * step cap and the black-blood cycle closes 3.3 mm apart instead of 2.9 (README, Boundary search). */
+   * NeighbourhoodTolerance; default 0: no check). Off by default: at 4 it holds an epicardial vertex that on one
+   * noise draw of the bFFE phantom rose 7-11 mm off the epicardium (worst segment Err error 0.192 to 0.086), but on
+   * the default phantom it leaves two fits at their step cap, where without it none is (see the README). */
   itkSetMacro(EpicardialNeighbourhoodTolerance, double);
   itkGetConstMacro(EpicardialNeighbourhoodTolerance, double);
   /** Bound the cavity's apex by the initialiser's apex plane (the apical edge of the most apical slice with
