@@ -285,6 +285,13 @@ TEST(BoundaryPointSearch, DropsAMatchItsNeighboursDoNotSee)
               .find("neighbourhood tolerance -1 of the itk::BoundaryPointSearchEnums::SurfaceClass::Epicardium must be "
                     "non-negative"),
             std::string::npos);
+  p.NeighbourhoodTolerance = std::numeric_limits<double>::infinity();
+  search->SetSurfaceParameters(Surface::Epicardium, p);
+  EXPECT_NE(
+    dbm_test::ExceptionText([&] { search->Search(target, rest, normals); })
+      .find("neighbourhood tolerance inf of the itk::BoundaryPointSearchEnums::SurfaceClass::Epicardium must be "
+            "non-negative and finite"),
+    std::string::npos);
 }
 
 TEST(BoundaryPointSearch, MatchesDoNotCrossTheWall)

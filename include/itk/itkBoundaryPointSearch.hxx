@@ -27,7 +27,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 namespace itk
 {
@@ -84,24 +83,23 @@ BoundaryPointSearch<TImage>::Bind(const ImageType * image, const BiomechanicalMo
     }
     target.VertexRegion[s] = range.first == range.second ? 0 : label;
   }
-  // Surface neighbours of the same class, from the boundary triangles (each edge once per side).
-  std::unordered_map<IdentifierType, SizeValueType> surfaceIndex;
+  // Surface neighbours of the same class, from the boundary triangles (each edge once per side). Every vertex of
+  // a boundary triangle is a surface vertex.
+  std::vector<SizeValueType> surfaceIndex(model->GetNumberOfPoints(), 0);
   for (SizeValueType s = 0; s < target.SurfaceVertices.size(); ++s)
   {
-    surfaceIndex.emplace(target.SurfaceVertices[s], s);
+    surfaceIndex[target.SurfaceVertices[s]] = s;
   }
   target.Neighbours.resize(target.SurfaceVertices.size());
   for (const auto & triangle : topology.GetBoundaryTriangles())
   {
     for (unsigned int a = 0; a < 3; ++a)
     {
-      const auto i = surfaceIndex.find(triangle[a]);
-      const auto j = surfaceIndex.find(triangle[(a + 1) % 3]);
-      if (i != surfaceIndex.end() && j != surfaceIndex.end() &&
-          target.VertexSurface[i->second] == target.VertexSurface[j->second])
+      const SizeValueType i = surfaceIndex[triangle[a]], j = surfaceIndex[triangle[(a + 1) % 3]];
+      if (target.VertexSurface[i] == target.VertexSurface[j])
       {
-        target.Neighbours[i->second].push_back(j->second);
-        target.Neighbours[j->second].push_back(i->second);
+        target.Neighbours[i].push_back(j);
+        target.Neighbours[j].push_back(i);
       }
     }
   }
@@ -164,11 +162,11 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
   }
   for (unsigned int c = 0; c < NumberOfSurfaceClasses; ++c)
   {
-    if (!(m_Surface[c].NeighbourhoodTolerance >= 0.0))
+    const double tolerance = m_Surface[c].NeighbourhoodTolerance;
+    if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
     {
-      itkExceptionMacro("neighbourhood tolerance " << m_Surface[c].NeighbourhoodTolerance << " of the "
-                                                   << static_cast<SurfaceClass>(c)
-                                                   << " must be non-negative (spacings along the normal; 0: no check)");
+      itkExceptionMacro("neighbourhood tolerance " << tolerance << " of the " << static_cast<SurfaceClass>(c)
+                                                   << " must be non-negative and finite (spacings; 0: no check)");
     }
   }
   // Where the model is now (after any initial transform): outside the image, nothing could be found.
