@@ -41,6 +41,9 @@ struct Case
   double                        Shift; // mm, the heart moved in the grid
   double                        Tilt;  // degrees, the long axis turned away from the slices' normal
   double                        Scale; // heart size
+  // Slices planned on the default axis, and the heart's axis then turned by Tilt from it (towards the world's z):
+  // the slices are oblique to the heart by the tilt and the preset's 8.5 degrees of planning error together.
+  bool Misplanned = false;
 };
 
 // The phantom's sequence as the tests' scanner gives it (dbm_registration::AsScanned).
@@ -84,9 +87,17 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
   across[1] = -axis[0];
   across[2] = 0.0;
   across.Normalize();
+  if (c.Misplanned)
+  {
+    source->SetGridPreset(c.Preset);
+    across = itk::CrossProduct(across, axis);
+  }
   const double tilt = c.Tilt * M_PI / 180.0;
   phantom->SetLongAxis(axis * std::cos(tilt) + across * std::sin(tilt));
-  source->SetGridPreset(c.Preset); // slices planned on the untilted axis: the heart is tilted to them
+  if (!c.Misplanned)
+  {
+    source->SetGridPreset(c.Preset); // the slices planned on the tilted heart (8.5 degrees off its axis)
+  }
   auto centre = phantom->GetCenter();
   centre[0] += c.Shift;
   centre[1] -= 0.5 * c.Shift;
@@ -122,7 +133,18 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
   // asked to within a voxel and a half (6.75 mm), not 3 mm.
   const bool spect = c.Preset == SourceType::GridPresetType::SPECT64;
   EXPECT_LT(centreError, spect ? 1.5 * 4.5 : 3.0);
-  EXPECT_LT(axisError, 10.0);
+  // The centroids of a spheroid's parallel sections lie on its diameter conjugate to them, which leans from the
+  // axis by atan((rs / rl)^2 tan(obliquity)) (7.2 degrees for the misplanned case, 2.2 for the preset's planning):
+  // the axis, a line through the slice centroids, is asked within 4 degrees of that lean, or 10.
+  itk::Vector<double, 3> sliceNormal;
+  for (unsigned int i = 0; i < 3; ++i)
+    sliceNormal[i] = sequence->GetDirection()(i, 2);
+  const double obliquity = std::acos(std::min(1.0, std::abs(sliceNormal * phantom->GetLongAxis())));
+  const double ratio = phantom->GetEndocardialShortRadius() / phantom->GetEndocardialLongRadius();
+  const double lean = std::atan(ratio * ratio * std::tan(obliquity)) * 180.0 / M_PI;
+  std::cout << c.Name << ": slices " << obliquity * 180.0 / M_PI << " deg oblique to the axis, centroid line lean "
+            << lean << " deg" << std::endl;
+  EXPECT_LT(axisError, std::max(10.0, lean + 4.0));
   EXPECT_LT(std::abs(volumeError), 0.15);
   EXPECT_EQ(initializer->GetEndDiastolicFrame(), 0u);
   EXPECT_EQ(initializer->GetEndSystolicFrame(), es);
@@ -167,6 +189,13 @@ INSTANTIATE_TEST_SUITE_P(
           18,
           12,
           0.8 },
+    Case{ "bFFE misplanned",
+          SourceType::GridPresetType::BFFE256x256x18,
+          InitializerType::ModalityType::BrightBloodMR,
+          0,
+          19.3,
+          1,
+          true },
     Case{ "black blood",
           SourceType::GridPresetType::BlackBlood256x256x9,
           InitializerType::ModalityType::BlackBloodMR,

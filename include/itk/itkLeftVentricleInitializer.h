@@ -61,9 +61,10 @@ operator<<(std::ostream & out, const LeftVentricleInitializerEnums::Modality val
  * - per slice of the mean image, the blood class (bright for BrightBloodMR; dark, the cavity inside the bright
  *   myocardium, for BlackBloodMR and SPECT) split by Otsu's threshold, opened, and labelled; the LV cavity is
  *   seeded in the middle half of the slices at the component that is round, convex and surrounded by
- *   myocardium, then followed through the slices by overlap (a component that merges with a neighbour is cut
- *   to the previous slice's cavity grown by 5 mm, and the cavity ends where it vanishes or is no longer
- *   surrounded by myocardium);
+ *   myocardium and that a neighbouring slice continues with a component at least half as LV-like (a round blob
+ *   one slice alone shows, such as a ventricle cut obliquely at the base, is not the LV's section), then followed
+ *   through the slices by overlap (a component that merges with a neighbour is cut to the previous slice's
+ *   cavity grown by 5 mm, and the cavity ends where it vanishes or is no longer surrounded by myocardium);
  * - per frame, the blood area of each followed slice: the slices whose area varies in phase with the
  *   mid-ventricle's (correlation above 0.3) are the LV; atrial slices, which fill while the ventricle empties,
  *   are not. The blood volume curve gives the ED (largest) and ES (smallest) frames, and its ends the apical

@@ -770,23 +770,54 @@ LeftVentricleInitializer<TSequence>::Compute()
       candidates[k].push_back({ c, shape, SurroundedFraction(component, meanSlice[k], threshold[k], bright, sx, sy) });
     }
   }
-  // Seed: the most LV-like component of the middle half of the slices.
+  // Seed: the most LV-like component of the middle half of the slices that a neighbouring slice continues (its
+  // most overlapping component there is at least half as LV-like). The LV is a stack of round sections; a round blob
+  // that one slice alone shows (a ventricle cut obliquely near the base) is not its section. Without any such
+  // component (a single slice), the most LV-like one.
   const auto score = [](const Candidate & c) {
     return c.Geometry.Area > 300.0 ? c.Geometry.Roundness * std::min(1.0, c.Geometry.Convexity) * c.Surrounded : 0.0;
+  };
+  const auto continued = [&](unsigned int k, const Candidate & c) {
+    const SliceMask component = Component(labels[k], W, H, c.Label);
+    for (const int j : { static_cast<int>(k) - 1, static_cast<int>(k) + 1 })
+    {
+      size_t    overlap = 0;
+      const int label =
+        j >= 0 && j < static_cast<int>(S) ? MostOverlapping(labels[j], labelCount[j], component, overlap) : 0;
+      if (label == 0 || overlap < 0.2 * component.Count())
+      {
+        continue;
+      }
+      for (const auto & n : candidates[j])
+      {
+        if (n.Label == label && score(n) >= 0.5 * score(c))
+        {
+          return true;
+        }
+      }
+    }
+    return false;
   };
   const unsigned int mid0 = S > 3 ? static_cast<unsigned int>(0.25 * S) : 0;
   const unsigned int mid1 = S > 3 ? static_cast<unsigned int>(std::ceil(0.75 * S)) : S;
   int                seedSlice = -1;
   const Candidate *  seed = nullptr;
-  for (unsigned int k = mid0; k < mid1; ++k)
+  for (const bool requireContinuation : { true, false })
   {
-    for (const auto & c : candidates[k])
+    for (unsigned int k = mid0; k < mid1; ++k)
     {
-      if (!seed || score(c) > score(*seed))
+      for (const auto & c : candidates[k])
       {
-        seed = &c;
-        seedSlice = static_cast<int>(k);
+        if ((!seed || score(c) > score(*seed)) && (!requireContinuation || continued(k, c)))
+        {
+          seed = &c;
+          seedSlice = static_cast<int>(k);
+        }
       }
+    }
+    if (seed)
+    {
+      break;
     }
   }
   if (!seed || score(*seed) < 0.2)
