@@ -28,6 +28,7 @@
 
 #include <cmath>
 #include <map>
+#include <ostream>
 
 namespace dbm_registration
 {
@@ -44,6 +45,13 @@ enum class Modality : int
   BlackBlood,
   SPECT
 };
+
+// For GoogleTest, which prints a parameter as its bytes otherwise; also the parameterised tests' names.
+inline void
+PrintTo(Modality modality, std::ostream * os)
+{
+  *os << (modality == Modality::BrightBlood ? "bFFE" : modality == Modality::BlackBlood ? "blackblood" : "SPECT");
+}
 
 // The tests' scanner, on a phantom source whose grid is set: Gaussian noise at SNR 10 for SPECT; for MR Rician
 // noise at SNR 20 and the field of view cropped to 128 x 128 pixels around the heart (166 mm), to keep tests short.

@@ -145,6 +145,13 @@ struct PhantomCase
   double                     Section;          // relative, each slice's section inside the cavity at ED and ES
 };
 
+// GoogleTest prints a parameter as its bytes otherwise: the modality.
+void
+PrintTo(const PhantomCase & c, std::ostream * os)
+{
+  dbm_registration::PrintTo(c.Modality, os);
+}
+
 class CardiacMotionAnalyzerOnThePhantom : public ::testing::TestWithParam<PhantomCase>
 {};
 } // namespace

@@ -66,6 +66,13 @@ CavityCentroid(double rl, double zb)
   };
   return (moment(zb, 1) - moment(-rl, 1)) / (moment(zb, 0) - moment(-rl, 0));
 }
+
+// GoogleTest prints a parameter as its bytes otherwise (here a pointer among them): the case's name.
+void
+PrintTo(const Case & c, std::ostream * os)
+{
+  *os << c.Name;
+}
 } // namespace
 
 class LeftVentricleInitializerOnThePhantom : public ::testing::TestWithParam<Case>

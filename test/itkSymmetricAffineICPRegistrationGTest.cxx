@@ -727,7 +727,8 @@ TEST_P(SymmetricAffineICPRegistrationOnThePhantom, ReachesTheTrueBoundaries)
 }
 
 INSTANTIATE_TEST_SUITE_P(Modalities, SymmetricAffineICPRegistrationOnThePhantom,
-                         ::testing::Values(Modality::BrightBlood, Modality::BlackBlood, Modality::SPECT));
+                         ::testing::Values(Modality::BrightBlood, Modality::BlackBlood, Modality::SPECT),
+                         ::testing::PrintToStringParamName());
 
 TEST(SymmetricAffineICPRegistration, BadInputGivesClearErrors)
 {
