@@ -1012,8 +1012,11 @@ LeftVentricleInitializer<TSequence>::Compute()
   }
   m_BasalSlice = static_cast<unsigned int>(toBase > 0 ? lvLast : lvFirst);
   m_ApicalSlice = static_cast<unsigned int>(toBase > 0 ? lvFirst : lvLast);
+  // The outlines start from the middle of the LV's slices, not from the seed: which of the LV's sections seeded
+  // changed the chain of limits below, and with it the fits (on a real heart the ED contour distance by 0.14 mm).
+  const int centreSlice = (lvFirst + lvLast) / 2;
 
-  // End-diastole: each slice's cavity at the half-way level, from the seed outwards. The myocardium's level is
+  // End-diastole: each slice's cavity at the half-way level, from the middle slice outwards. The myocardium's level is
   // read in a ring 2-5 mm outside the cavity (at least from half a pixel to two pixels out, for coarse grids).
   const double ringInner = std::max(2.0, 0.6 * std::max(sx, sy)), ringOuter = std::max(5.0, 2.2 * std::max(sx, sy));
   const auto   edFrame = SequenceFrameExtractor<SequenceType>::Extract(m_Sequence, ed);
@@ -1022,7 +1025,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   std::vector<double>    sliceLevel(S, 0.0), sliceWeight(S, 0.0); // the bright class's level per slice with cavity
   for (const int step : { toBase, -toBase })
   {
-    for (int k = (step == toBase ? seedSlice : seedSlice - toBase); k >= lvFirst && k <= lvLast; k += step)
+    for (int k = (step == toBase ? centreSlice : centreSlice - toBase); k >= lvFirst && k <= lvLast; k += step)
     {
       const auto values = crop(frameValues(edFrame, k), 0, false);
       // Apical sections lie within their basal neighbour; basal ones may widen a little.
@@ -1355,7 +1358,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   // the slice beyond when that slice follows the ventricle's phase (a base within a slice; atria fill out of
   // phase and do not count).
   m_BasePlanePoints.assign(T, PointType());
-  const Shape mid = Measure(cavity[seedSlice], sx, sy);
+  const Shape mid = Measure(cavity[centreSlice], sx, sy);
   for (unsigned int t = 0; t < T; ++t)
   {
     int kb = static_cast<int>(m_BasalSlice);
