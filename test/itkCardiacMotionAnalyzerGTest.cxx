@@ -145,7 +145,7 @@ struct PhantomCase
   double                     Section;          // relative, each slice's section inside the cavity at ED and ES
 };
 
-// GoogleTest prints a parameter as its bytes otherwise: the modality.
+// GoogleTest prints a parameter as its bytes otherwise: the modality (also the case's name).
 void
 PrintTo(const PhantomCase & c, std::ostream * os)
 {
@@ -299,10 +299,7 @@ INSTANTIATE_TEST_SUITE_P(
                                  true,
                                  3,
                                  0.07 }),
-  [](const ::testing::TestParamInfo<PhantomCase> & testCase) {
-    return testCase.param.Modality == dbm_registration::Modality::BrightBlood ? std::string("bFFE")
-                                                                              : std::string("blackblood");
-  });
+  ::testing::PrintToStringParamName());
 
 TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
 {

@@ -42,7 +42,8 @@ struct Case
   double                        Tilt;  // degrees, the long axis turned away from the slices' normal
   double                        Scale; // heart size
   // Slices planned on the default axis, and the heart's axis then turned by Tilt from it (towards the world's z):
-  // the slices are oblique to the heart by the tilt and the preset's 8.5 degrees of planning error together.
+  // the slices are oblique to the heart by the tilt and the preset's 8.5 degrees of planning error combined (25
+  // degrees for the case below; the test prints it).
   bool Misplanned = false;
 };
 

@@ -777,14 +777,19 @@ LeftVentricleInitializer<TSequence>::Compute()
   const auto score = [](const Candidate & c) {
     return c.Geometry.Area > 300.0 ? c.Geometry.Roundness * std::min(1.0, c.Geometry.Convexity) * c.Surrounded : 0.0;
   };
+  // The component of slice j that continues a mask of a neighbouring slice: the most overlapping one, if it covers
+  // a fifth of the mask; else 0.
+  const auto continuation = [&](int j, const SliceMask & mask) {
+    size_t    overlap = 0;
+    const int label = j >= 0 && j < static_cast<int>(S) ? MostOverlapping(labels[j], labelCount[j], mask, overlap) : 0;
+    return overlap < 0.2 * mask.Count() ? 0 : label;
+  };
   const auto continued = [&](unsigned int k, const Candidate & c) {
     const SliceMask component = Component(labels[k], W, H, c.Label);
     for (const int j : { static_cast<int>(k) - 1, static_cast<int>(k) + 1 })
     {
-      size_t    overlap = 0;
-      const int label =
-        j >= 0 && j < static_cast<int>(S) ? MostOverlapping(labels[j], labelCount[j], component, overlap) : 0;
-      if (label == 0 || overlap < 0.2 * component.Count())
+      const int label = continuation(j, component);
+      if (label == 0)
       {
         continue;
       }
@@ -836,9 +841,8 @@ LeftVentricleInitializer<TSequence>::Compute()
     SliceMask previous = region[seedSlice];
     for (int k = seedSlice + step; k >= 0 && k < static_cast<int>(S); k += step)
     {
-      size_t    overlap = 0;
-      const int c = MostOverlapping(labels[k], labelCount[k], previous, overlap);
-      if (c == 0 || overlap < 0.2 * previous.Count())
+      const int c = continuation(k, previous);
+      if (c == 0)
       {
         break;
       }
