@@ -88,6 +88,29 @@ ExactSegmentStrain(const itk::BiomechanicalModel * start, const itk::CardiacPhan
   return means;
 }
 
+// The analyzer's end-systolic segment means against the exact ones (ExactSegmentStrain on its ED model), printed;
+// per segment the signed errors of Err, Ecc, Ell.
+std::map<int, std::array<double, 3>>
+SegmentStrainErrors(const AnalyzerType * analyzer, const itk::CardiacPhantom * phantom, double esPhase)
+{
+  const auto & s = analyzer->GetSummary().Closed;
+  const auto   exact = ExactSegmentStrain(analyzer->GetModel(s.EndDiastolicFrame), phantom, esPhase);
+  std::map<int, std::array<double, 3>> errors;
+  for (const auto & segment : analyzer->GetSegmentStrains(s.EndSystolicFrame))
+  {
+    const auto found = exact.find(segment.first);
+    if (found == exact.end())
+      continue;
+    std::cout << "  segment " << segment.first << ": Err " << segment.second.Radial << " (exact " << found->second[0]
+              << "), Ecc " << segment.second.Circumferential << " (" << found->second[1] << "), Ell "
+              << segment.second.Longitudinal << " (" << found->second[2] << ")" << std::endl;
+    errors[segment.first] = { { segment.second.Radial - found->second[0],
+                                segment.second.Circumferential - found->second[1],
+                                segment.second.Longitudinal - found->second[2] } };
+  }
+  return errors;
+}
+
 // The phantom's exact LV cavity section by the plane of slice k (mm^2), by brute force: its tissue sampled on a
 // quarter-pixel grid of the slice, over the fitted model's extent in the slice and 10 pixels around.
 double
@@ -243,20 +266,12 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
             std::string::npos);
   std::cout << "phantom: worst slice section error " << 100 * worstSection << " %" << std::endl;
   // End-systolic strain per AHA segment against the exact strain.
-  const auto exactStrain =
-    ExactSegmentStrain(analyzer->GetModel(s.Closed.EndDiastolicFrame), phantom, sequence->GetFramePhase(es));
+  const auto strainErrors = SegmentStrainErrors(analyzer, phantom, sequence->GetFramePhase(es));
+  EXPECT_EQ(strainErrors.size(), 17u);
   double worst[3] = { 0, 0, 0 };
-  for (const auto & segment : analyzer->GetSegmentStrains(es))
-  {
-    const auto found = exactStrain.find(segment.first);
-    ASSERT_NE(found, exactStrain.end());
-    std::cout << "  segment " << segment.first << ": Err " << segment.second.Radial << " (exact " << found->second[0]
-              << "), Ecc " << segment.second.Circumferential << " (" << found->second[1] << "), Ell "
-              << segment.second.Longitudinal << " (" << found->second[2] << ")" << std::endl;
-    worst[0] = std::max(worst[0], std::abs(segment.second.Radial - found->second[0]));
-    worst[1] = std::max(worst[1], std::abs(segment.second.Circumferential - found->second[1]));
-    worst[2] = std::max(worst[2], std::abs(segment.second.Longitudinal - found->second[2]));
-  }
+  for (const auto & segment : strainErrors)
+    for (unsigned int k = 0; k < 3; ++k)
+      worst[k] = std::max(worst[k], std::abs(segment.second[k]));
   std::cout << "phantom: EF " << 100 * s.Closed.EjectionFraction << " % (exact " << 100 * truth.EjectionFraction
             << "), worst frame volume error " << 100 * worstVolume << " %, worst mean surface distance "
             << worstDistance << " mm, cycle closure " << analyzer->GetModifiableTracker()->GetCycleClosureError()
@@ -273,9 +288,11 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 // README's limitations): SPECT with 20 % shading (EF within 0.4 point, but volumes 2-9 % large, myocardium 21-38 %
 // small, most fits at their cap).
 // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.076 (segment 6), Ecc 0.059, Ell 0.075 (the apical
-// cap, segment 17, whose 1 mm motion is below the voxel), on black-blood 0.21, 0.12, 0.19: bounds just above. The
-// bFFE Err bound holds for this noise draw: over 8 draws the worst Err is 0.065-0.138, Ecc and Ell stay within
-// theirs (README). Fits at their cap: bFFE none, black-blood 2.
+// cap, segment 17, whose material slides along walls that barely move), on black-blood 0.21, 0.12, 0.19: bounds
+// just above. The bFFE Err bound holds for this noise draw: over 8 draws the worst Err is 0.065-0.138, Ecc and Ell
+// stay within theirs (doc/CardiacMotionAnalysis-measurements.md). Most of the systematic part is sliding along
+// the walls that the image does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below). Fits at
+// their cap: bFFE none, black-blood 2.
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
   // Per case: EF, volume, distance, strain (Err, Ecc, Ell), myocardium, closure, sub-steps, fits at cap, section.
@@ -327,6 +344,38 @@ TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
     EXPECT_NEAR(100 * analyzer->GetSummary().Closed.EjectionFraction, 100 * truth, 1.0) << c[0];
     EXPECT_NEAR(analyzer->GetFrameTimes()[1] - analyzer->GetFrameTimes()[0], c[1] / c[2], 1e-9);
   }
+}
+
+TEST(CardiacMotionAnalyzer, RecoversTheSegmentStrainWhereTheWallsShowTheMotion)
+{
+#ifdef DBM_SANITIZED
+  GTEST_SKIP() << "accuracy run of a minute: checked in the optimised build, not under the sanitizers";
+#endif
+  // What the segment strain of an untagged image can be asked for (issue 10 asks 0.03 per segment). The image shows
+  // each wall's motion along its normal, not along itself. The phantom moves its points along their rays from the
+  // long axis in the frame scaled back to circular sections (CardiacPhantom's class comment): on its elliptical
+  // sections (e = 0.88) such a ray is not the wall's normal, and the fit, pushed along the normals with elasticity
+  // for the rest, slides differently. Measured without noise: ES errors Ecc +0.025 in segments 2, 5, 8 and 11, Err
+  // -0.057 to +0.074 in a pattern that repeats every 180 degrees round the axis. With circular sections the ray is
+  // the normal, and what is left in segments 1-12 is the method's own error (measured Err 0.034, Ecc 0.008, Ell
+  // 0.014). The apical segments are printed, not bounded: below the cavity's tip the phantom's material slides along
+  // walls that hardly move (r' = r / sqrt(lambda)), which is unseen too, and 2 mm slices instead of 6 leave them
+  // as they are (measured: Err -0.055 to -0.087 in segments 13-15, Ell +0.046 to +0.086 in 13-17).
+  auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BrightBlood);
+  sequence->SetNoise(dbm_tracking::SequenceSourceType::NoiseType::None);
+  sequence->GetModifiablePhantom()->SetEllipticity(1.0);
+  auto analyzer = AnalyzerType::New();
+  analyzer->SetSequence(sequence->GetOutput());
+  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::BrightBlood));
+  analyzer->Compute();
+  const unsigned int es = analyzer->GetSummary().Closed.EndSystolicFrame;
+  const auto errors = SegmentStrainErrors(analyzer, sequence->GetModifiablePhantom(), sequence->GetFramePhase(es));
+  ASSERT_EQ(errors.size(), 17u);
+  const double bound[3] = { 0.04, 0.012, 0.02 };
+  for (const auto & segment : errors)
+    for (unsigned int k = 0; k < 3 && segment.first <= 12; ++k)
+      EXPECT_LT(std::abs(segment.second[k]), bound[k])
+        << "segment " << segment.first << ", component " << k << " (Err, Ecc, Ell)";
 }
 
 TEST(CardiacMotionAnalyzer, AReflectedModelTracksAnUntwistedPhantomWithoutTurning)
