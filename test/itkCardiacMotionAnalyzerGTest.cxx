@@ -88,13 +88,15 @@ ExactSegmentStrain(const itk::BiomechanicalModel * start, const itk::CardiacPhan
   return means;
 }
 
-// The analyzer's end-systolic segment means against the exact ones (ExactSegmentStrain on its ED model), printed;
-// per segment the signed errors of Err, Ecc, Ell.
+// The analyzer's end-systolic segment means against the exact ones of the sequence's phantom (ExactSegmentStrain
+// on the analyzer's ED model, at its ES frame's phase), printed; per segment the signed errors of Err, Ecc, Ell.
 std::map<int, std::array<double, 3>>
-SegmentStrainErrors(const AnalyzerType * analyzer, const itk::CardiacPhantom * phantom, double esPhase)
+SegmentStrainErrors(const AnalyzerType * analyzer, dbm_tracking::SequenceSourceType * sequence)
 {
-  const auto & s = analyzer->GetSummary().Closed;
-  const auto   exact = ExactSegmentStrain(analyzer->GetModel(s.EndDiastolicFrame), phantom, esPhase);
+  const auto &                         s = analyzer->GetSummary().Closed;
+  const auto                           exact = ExactSegmentStrain(analyzer->GetModel(s.EndDiastolicFrame),
+                                        sequence->GetModifiablePhantom(),
+                                        sequence->GetFramePhase(s.EndSystolicFrame));
   std::map<int, std::array<double, 3>> errors;
   for (const auto & segment : analyzer->GetSegmentStrains(s.EndSystolicFrame))
   {
@@ -266,7 +268,7 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
             std::string::npos);
   std::cout << "phantom: worst slice section error " << 100 * worstSection << " %" << std::endl;
   // End-systolic strain per AHA segment against the exact strain.
-  const auto strainErrors = SegmentStrainErrors(analyzer, phantom, sequence->GetFramePhase(es));
+  const auto strainErrors = SegmentStrainErrors(analyzer, sequence);
   EXPECT_EQ(strainErrors.size(), 17u);
   double worst[3] = { 0, 0, 0 };
   for (const auto & segment : strainErrors)
@@ -351,16 +353,13 @@ TEST(CardiacMotionAnalyzer, RecoversTheSegmentStrainWhereTheWallsShowTheMotion)
 #ifdef DBM_SANITIZED
   GTEST_SKIP() << "accuracy run of a minute: checked in the optimised build, not under the sanitizers";
 #endif
-  // What the segment strain of an untagged image can be asked for (issue 10 asks 0.03 per segment). The image shows
-  // each wall's motion along its normal, not along itself. The phantom moves its points along their rays from the
-  // long axis in the frame scaled back to circular sections (CardiacPhantom's class comment): on its elliptical
-  // sections (e = 0.88) such a ray is not the wall's normal, and the fit, pushed along the normals with elasticity
-  // for the rest, slides differently. Measured without noise: ES errors Ecc +0.025 in segments 2, 5, 8 and 11, Err
-  // -0.057 to +0.074 in a pattern that repeats every 180 degrees round the axis. With circular sections the ray is
-  // the normal, and what is left in segments 1-12 is the method's own error (measured Err 0.034, Ecc 0.008, Ell
-  // 0.014). The apical segments are printed, not bounded: below the cavity's tip the phantom's material slides along
-  // walls that hardly move (r' = r / sqrt(lambda)), which is unseen too, and 2 mm slices instead of 6 leave them
-  // as they are (measured: Err -0.055 to -0.087 in segments 13-15, Ell +0.046 to +0.086 in 13-17).
+  // What the segment strain of an untagged image can be asked for (issue 10 asks 0.03 per segment): the image shows
+  // each wall's motion along its normal only. The phantom moves its points along rays from the axis in the frame
+  // where its sections are circles; on its elliptical sections those rays are not the normals, and the fit slides
+  // otherwise (doc/CardiacMotionAnalysis-measurements.md, "Where the segment strain error comes from"). With
+  // circular sections and no noise, segments 1-12 measure the method's own error (Err 0.034, Ecc 0.008, Ell
+  // 0.014). The apical segments are printed, not bounded: there the phantom's material slides along walls that
+  // barely move, which the image does not show either.
   auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BrightBlood);
   sequence->SetNoise(dbm_tracking::SequenceSourceType::NoiseType::None);
   sequence->GetModifiablePhantom()->SetEllipticity(1.0);
@@ -368,8 +367,7 @@ TEST(CardiacMotionAnalyzer, RecoversTheSegmentStrainWhereTheWallsShowTheMotion)
   analyzer->SetSequence(sequence->GetOutput());
   analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::BrightBlood));
   analyzer->Compute();
-  const unsigned int es = analyzer->GetSummary().Closed.EndSystolicFrame;
-  const auto errors = SegmentStrainErrors(analyzer, sequence->GetModifiablePhantom(), sequence->GetFramePhase(es));
+  const auto errors = SegmentStrainErrors(analyzer, sequence);
   ASSERT_EQ(errors.size(), 17u);
   const double bound[3] = { 0.04, 0.012, 0.02 };
   for (const auto & segment : errors)
