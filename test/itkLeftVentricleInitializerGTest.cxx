@@ -216,6 +216,14 @@ INSTANTIATE_TEST_SUITE_P(
           -12,
           8,
           1.05 },
+    // 14 degrees oblique: the basal slice's ring opens into the background above the base, at every frame.
+    Case{ "black blood shifted tilted large misplanned",
+          SourceType::GridPresetType::BlackBlood256x256x9,
+          InitializerType::ModalityType::BlackBloodMR,
+          -12,
+          8,
+          1.05,
+          true },
     Case{ "SPECT", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 0, 0, 1 },
     Case{ "SPECT shifted", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 10, 5, 0.9 }),
   [](const ::testing::TestParamInfo<Case> & testCase) {

@@ -719,8 +719,9 @@ LeftVentricleInitializer<TSequence>::Compute()
     return v;
   };
   // The blood class of a slice at level t: bright pixels for bright-blood MR; for the others, the dark pixels
-  // enclosed by the bright myocardium (so that background and lung, also dark, are not blood).
-  const auto bloodMask = [&](const std::vector<double> & v, double t) {
+  // enclosed by the bright myocardium (so that background and lung, also dark, are not blood), or all of them
+  // (enclosed false).
+  const auto bloodMask = [&](const std::vector<double> & v, double t, bool enclosed = true) {
     SliceMask m(W, H);
     for (size_t i = 0; i < v.size(); ++i)
     {
@@ -728,10 +729,32 @@ LeftVentricleInitializer<TSequence>::Compute()
     }
     if (!bright)
     {
-      m = FillHoles(m).Minus(m);
+      m = enclosed ? FillHoles(m).Minus(m) : disk.Minus(m);
     }
     return Open(m);
   };
+  // A dark-blood ring opens where an oblique slice leaves the ventricle through its base: the cavity joins the
+  // dark atrium or background, and no dark pixel is enclosed (on the black-blood phantom with 14 degrees of
+  // obliquity that lost a basal slice with 1,784 mm^2 of cavity, and 22 % of the volume). Its section is then
+  // the dark component within `near` (the neighbouring section grown) that overlaps `reference` most, if it is
+  // at least 0.3 of the reference and the myocardium surrounds at least half of it; else nothing. Only the slice
+  // where the run opens is outlined so, not every section whose outline opens at end-diastole: an open apical
+  // ring is a partial-volume section, which the spheroid's tip replaces (outlining those too took the
+  // black-blood phantom's cycle closure from 3.1 to 7.0 mm).
+  const auto openSection =
+    [&](const std::vector<double> & v, double t, const SliceMask & near, const SliceMask & reference) {
+      const SliceMask dark = bloodMask(v, t, false).And(near);
+      int             count = 0;
+      const auto      label = Label(dark, count);
+      size_t          overlap = 0;
+      const int       c = MostOverlapping(label, count, reference, overlap);
+      SliceMask       m = c == 0 ? SliceMask(W, H) : Component(label, W, H, c);
+      if (c == 0 || m.Count() < 0.3 * reference.Count() || SurroundedFraction(m, v, t, bright, sx, sy) < 0.5)
+      {
+        return SliceMask(W, H);
+      }
+      return m;
+    };
 
   // Candidates on the mean image, per slice.
   struct Candidate
@@ -833,7 +856,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   }
   // Follow the cavity through the slices on the mean image.
   std::vector<SliceMask> region(S);
-  std::vector<char>      inRun(S, 0);
+  std::vector<char>      inRun(S, 0), openRing(S, 0);
   region[seedSlice] = Component(labels[seedSlice], W, H, seed->Label);
   inRun[seedSlice] = 1;
   for (const int step : { 1, -1 })
@@ -844,6 +867,15 @@ LeftVentricleInitializer<TSequence>::Compute()
       const int c = continuation(k, previous);
       if (c == 0)
       {
+        // A dark-blood ring that opens gives its section and ends the run: beyond it the slices leave the ventricle.
+        const SliceMask m =
+          bright ? SliceMask(W, H) : openSection(meanSlice[k], threshold[k], Dilate(previous, 5.0, sx, sy), previous);
+        if (m.Count() > 0)
+        {
+          region[k] = m;
+          inRun[k] = 1;
+          openRing[k] = 1;
+        }
         break;
       }
       SliceMask  m = Component(labels[k], W, H, c);
@@ -925,6 +957,10 @@ LeftVentricleInitializer<TSequence>::Compute()
       if (c > 0)
       {
         area[k][t] = Component(label, W, H, c).Count() * sx * sy;
+      }
+      else if (openRing[k])
+      {
+        area[k][t] = openSection(values, threshold[k], allowed[k], core[k]).Count() * sx * sy;
       }
     }
   }
@@ -1055,7 +1091,16 @@ LeftVentricleInitializer<TSequence>::Compute()
         const auto label = Label(m, count);
         size_t     overlap = 0;
         const int  c = MostOverlapping(label, count, core[k], overlap);
-        return c == 0 ? SliceMask(W, H) : ConvexHull(StarShape(FillHoles(Component(label, W, H, c)), sx, sy));
+        SliceMask  section(W, H);
+        if (c > 0)
+        {
+          section = Component(label, W, H, c);
+        }
+        else if (openRing[k])
+        {
+          section = openSection(shaded, level, limit, core[k]);
+        }
+        return section.Count() == 0 ? section : ConvexHull(StarShape(FillHoles(section), sx, sy));
       };
       const SliceMask first = outline(threshold[k]);
       if (first.Count() == 0)
