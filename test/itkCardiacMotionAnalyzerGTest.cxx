@@ -19,6 +19,7 @@
 #include "dbmTestHelpers.h"
 #include "dbmTrackingHelpers.h"
 #include "itkCardiacMotionAnalyzer.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "itkMath.h"
 
 #include <gtest/gtest.h>
@@ -319,6 +320,95 @@ INSTANTIATE_TEST_SUITE_P(
                                  3,
                                  0.07 }),
   ::testing::PrintToStringParamName());
+
+namespace
+{
+// The same study on another grid of the same space: the slices stored in reverse order (the slice axis pointing
+// the other way, so a left-handed grid, as NIfTI files often are), the columns mirrored likewise, and the cine
+// starting `roll` frames later.
+dbm_tracking::SequenceType::Pointer
+Reordered(const dbm_tracking::SequenceType * study, bool reverseSlices, bool mirrorColumns, unsigned int roll)
+{
+  using ImageType = dbm_tracking::SequenceType;
+  const auto size = study->GetLargestPossibleRegion().GetSize();
+  auto       reordered = ImageType::New();
+  reordered->CopyInformation(study);
+  reordered->SetRegions(study->GetLargestPossibleRegion());
+  reordered->Allocate();
+  ImageType::IndexType corner = study->GetLargestPossibleRegion().GetIndex();
+  auto                 direction = study->GetDirection();
+  for (const unsigned int axis : { 0u, 2u })
+  {
+    if (axis == 0 ? mirrorColumns : reverseSlices)
+    {
+      corner[axis] += size[axis] - 1;
+      for (unsigned int i = 0; i < 3; ++i)
+        direction(i, axis) = -direction(i, axis);
+    }
+  }
+  ImageType::PointType origin;
+  study->TransformIndexToPhysicalPoint(corner, origin);
+  origin[3] = study->GetOrigin()[3];
+  reordered->SetOrigin(origin);
+  reordered->SetDirection(direction);
+  for (itk::ImageRegionIteratorWithIndex<ImageType> it(reordered, reordered->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it)
+  {
+    ImageType::IndexType from = it.GetIndex();
+    if (mirrorColumns)
+      from[0] = size[0] - 1 - from[0];
+    if (reverseSlices)
+      from[2] = size[2] - 1 - from[2];
+    from[3] = (from[3] + roll) % size[3];
+    it.Set(study->GetPixel(from));
+  }
+  return reordered;
+}
+} // namespace
+
+TEST(CardiacMotionAnalyzer, GivesTheSameResultWhateverTheOrderOfTheGrid)
+{
+#ifdef DBM_SANITIZED
+  GTEST_SKIP() << "accuracy run of half a minute: checked in the optimised build, not under the sanitizers";
+#endif
+  // How a study is stored is not the heart: the same images with the slices in reverse order and the cine started
+  // two frames later give the same volumes frame for frame. The columns mirrored are a mirrored heart, which the
+  // (chiral) generic mesh meets differently: there the figures are asked within 1 point of EF and 2 % of volume.
+  auto source = dbm_tracking::Sequence(dbm_registration::Modality::BlackBlood);
+  source->Update();
+  const dbm_tracking::SequenceType * study = source->GetOutput();
+  const unsigned int                 T = static_cast<unsigned int>(study->GetLargestPossibleRegion().GetSize(3));
+  const unsigned int                 roll = 2;
+  const auto                         analyse = [](const dbm_tracking::SequenceType * sequence) {
+    auto analyzer = AnalyzerType::New();
+    analyzer->SetSequence(sequence);
+    analyzer->SetModality(AnalyzerType::ModalityType::BlackBloodMR);
+    analyzer->Compute();
+    return analyzer;
+  };
+  const auto   stored = analyse(study);
+  const auto   reversed = analyse(Reordered(study, true, false, roll));
+  const auto   mirrored = analyse(Reordered(study, false, true, 0));
+  const auto & s = stored->GetSummary().Closed;
+  std::cout << "as stored: EF " << 100 * s.EjectionFraction << " %, ED / ES frames " << s.EndDiastolicFrame << " / "
+            << s.EndSystolicFrame << "; slices reversed, started " << roll << " frames later: EF "
+            << 100 * reversed->GetSummary().Closed.EjectionFraction << " %, ED / ES "
+            << reversed->GetSummary().Closed.EndDiastolicFrame << " / "
+            << reversed->GetSummary().Closed.EndSystolicFrame << "; columns mirrored: EF "
+            << 100 * mirrored->GetSummary().Closed.EjectionFraction << " %" << std::endl;
+  EXPECT_EQ((reversed->GetSummary().Closed.EndDiastolicFrame + roll) % T, s.EndDiastolicFrame);
+  EXPECT_EQ((reversed->GetSummary().Closed.EndSystolicFrame + roll) % T, s.EndSystolicFrame);
+  EXPECT_NEAR(reversed->GetSummary().Closed.EjectionFraction, s.EjectionFraction, 1e-9);
+  EXPECT_NEAR(100 * mirrored->GetSummary().Closed.EjectionFraction, 100 * s.EjectionFraction, 1.0);
+  for (unsigned int t = 0; t < T; ++t)
+  {
+    const double volume = stored->GetCavityVolumes()[t];
+    EXPECT_NEAR(reversed->GetCavityVolumes()[(t + T - roll) % T] / volume, 1.0, 1e-9) << "frame " << t;
+    EXPECT_NEAR(mirrored->GetCavityVolumes()[t] / volume, 1.0, 0.02) << "frame " << t;
+    EXPECT_NEAR(reversed->GetMyocardiumVolumes()[(t + T - roll) % T] / stored->GetMyocardiumVolumes()[t], 1.0, 1e-9)
+      << "frame " << t;
+  }
+}
 
 TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
 {
