@@ -26,6 +26,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 namespace
 {
@@ -380,4 +381,27 @@ TEST(LeftVentricleInitializer, SequencesItCannotReadAreErrors)
   auto model = itk::LeftVentricleModelSource::New();
   text = dbm_test::ExceptionText([&] { initializer->ConfigureModelSource(model); });
   EXPECT_NE(text.find("Compute() first"), std::string::npos) << text;
+}
+
+TEST(LeftVentricleInitializer, AModalityThatDoesNotFitTheImageIsAnError)
+{
+  // Bright blood is the default: a black-blood study read so would take its bright myocardial ring for the cavity
+  // (measured before the check: ED and ES frames swapped, the ED volume 1.5 times the exact). Dark blood asked of a
+  // bright-blood study finds no dark cavity enclosed by bright myocardium. Both say what they found.
+  using PresetType = SourceType::GridPresetType;
+  using ModalityType = InitializerType::ModalityType;
+  for (const auto & c : { std::make_tuple(PresetType::BlackBlood256x256x9, ModalityType::BrightBloodMR, "ring around"),
+                          std::make_tuple(PresetType::BFFE256x256x18, ModalityType::BlackBloodMR, "no LV-like cavity"),
+                          std::make_tuple(PresetType::BFFE256x256x18, ModalityType::SPECT, "no LV-like cavity") })
+  {
+    auto source = SourceType::New();
+    source->SetGridPreset(std::get<0>(c));
+    const auto sequence = Render(source, false);
+    auto       initializer = InitializerType::New();
+    initializer->SetSequence(sequence);
+    initializer->SetModality(std::get<1>(c));
+    const std::string text = dbm_test::ExceptionText([&] { initializer->Compute(); });
+    EXPECT_NE(text.find(std::get<2>(c)), std::string::npos) << text;
+    EXPECT_NE(text.find("modality"), std::string::npos) << text;
+  }
 }

@@ -854,6 +854,21 @@ LeftVentricleInitializer<TSequence>::Compute()
                       << mid0 << "-" << mid1 - 1 << "; is the modality ("
                       << (bright ? "bright blood" : "dark blood / SPECT") << ") right?");
   }
+  // A bright-blood cavity is a filled pool (papillary muscles make small holes: at most 0.6 % of the seed's area on
+  // the phantoms and the Sunnybrook patients). A bright ring around a dark core is myocardium around dark blood:
+  // a black-blood study read as bright blood (the phantom's: 41 %), which would otherwise be fitted inside out.
+  if (bright)
+  {
+    const SliceMask section = Component(labels[seedSlice], W, H, seed->Label);
+    const double    hole = 1.0 - static_cast<double>(section.Count()) / static_cast<double>(FillHoles(section).Count());
+    if (hole > 0.25)
+    {
+      itkExceptionMacro(
+        "the most LV-like bright region (slice "
+        << seedSlice << ") is a ring around a dark core (" << 100.0 * hole
+        << " % of its area), as myocardium around dark blood is; is the modality (bright blood) right?");
+    }
+  }
   // Follow the cavity through the slices on the mean image.
   std::vector<SliceMask> region(S);
   std::vector<char>      inRun(S, 0), openRing(S, 0);
