@@ -64,7 +64,11 @@ operator<<(std::ostream & out, const LeftVentricleInitializerEnums::Modality val
  *   myocardium and that a neighbouring slice continues with a component at least half as LV-like (a round blob
  *   one slice alone shows, such as a ventricle cut obliquely at the base, is not the LV's section), then followed
  *   through the slices by overlap (a component that merges with a neighbour is cut to the previous slice's
- *   cavity grown by 5 mm, and the cavity ends where it vanishes or is no longer surrounded by myocardium);
+ *   cavity grown by 5 mm, and the cavity ends where it vanishes or is no longer surrounded by myocardium; on
+ *   dark-blood images a ring that opens, as where an oblique slice leaves the LV through its base, gives the
+ *   dark pixels within the previous cavity grown by 5 mm, if at least half surrounded by myocardium, and ends
+ *   the run there); a bright-blood seed that is a ring around a dark core (more than a quarter of its filled
+ *   area) is myocardium around dark blood: an error, as the modality does not fit the image;
  * - per frame, the blood area of each followed slice: the slices whose area varies in phase with the
  *   mid-ventricle's (correlation above 0.3) are the LV; atrial slices, which fill while the ventricle empties,
  *   are not. The blood volume curve gives the ED (largest) and ES (smallest) frames, and its ends the apical
@@ -85,7 +89,8 @@ operator<<(std::ostream & out, const LeftVentricleInitializerEnums::Modality val
  * ConfigureBoundarySearch (intensity ranges and gradient thresholds from the measured levels, per modality, and a
  * minimum wall of one in-plane pixel that matches may not cross).
  * Every value can be overridden by the caller. Errors (itk::ExceptionObject): no sequence, fewer than 3
- * frames or 2 slices, a sequence whose values are not finite, no LV-like cavity in the middle slices.
+ * frames or 2 slices, a sequence whose values are not finite, no LV-like cavity in the middle slices, a
+ * bright-blood seed that is a ring around a dark core.
  *
  * \ingroup DeformableBiomechanicalModels
  */
