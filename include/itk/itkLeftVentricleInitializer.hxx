@@ -258,6 +258,17 @@ MostOverlapping(const std::vector<int> & label, int count, const SliceMask & ref
   return count > 0 && *best > 0 ? static_cast<int>(best - votes.begin()) : 0;
 }
 
+/** The connected component of a mask that overlaps a reference most (empty when none does). */
+inline SliceMask
+OverlappingComponent(const SliceMask & mask, const SliceMask & reference)
+{
+  int        count = 0;
+  const auto label = Label(mask, count);
+  size_t     overlap = 0;
+  const int  c = MostOverlapping(label, count, reference, overlap);
+  return c == 0 ? SliceMask(mask.W, mask.H) : Component(label, mask.W, mask.H, c);
+}
+
 /** Holes (background not connected to the border) filled. */
 inline SliceMask
 FillHoles(const SliceMask & mask)
@@ -743,17 +754,19 @@ LeftVentricleInitializer<TSequence>::Compute()
   // black-blood phantom's cycle closure from 3.1 to 7.0 mm).
   const auto openSection =
     [&](const std::vector<double> & v, double t, const SliceMask & near, const SliceMask & reference) {
-      const SliceMask dark = bloodMask(v, t, false).And(near);
-      int             count = 0;
-      const auto      label = Label(dark, count);
-      size_t          overlap = 0;
-      const int       c = MostOverlapping(label, count, reference, overlap);
-      SliceMask       m = c == 0 ? SliceMask(W, H) : Component(label, W, H, c);
-      if (c == 0 || m.Count() < 0.3 * reference.Count() || SurroundedFraction(m, v, t, bright, sx, sy) < 0.5)
+      const SliceMask m = OverlappingComponent(bloodMask(v, t, false).And(near), reference);
+      if (m.Count() == 0 || m.Count() < 0.3 * reference.Count() || SurroundedFraction(m, v, t, bright, sx, sy) < 0.5)
       {
         return SliceMask(W, H);
       }
       return m;
+    };
+  // The blood section within `within` at level t: the blood class's component that overlaps `reference` most,
+  // or, on a slice whose ring opened in the run (`open`), the open section when none is enclosed.
+  const auto sectionOf =
+    [&](const std::vector<double> & v, double t, const SliceMask & within, const SliceMask & reference, bool open) {
+      const SliceMask m = OverlappingComponent(bloodMask(v, t).And(within), reference);
+      return m.Count() == 0 && open ? openSection(v, t, within, reference) : m;
     };
 
   // Candidates on the mean image, per slice.
@@ -857,10 +870,11 @@ LeftVentricleInitializer<TSequence>::Compute()
   // A bright-blood cavity is a filled pool (papillary muscles make small holes: at most 0.6 % of the seed's area on
   // the phantoms and the Sunnybrook patients). A bright ring around a dark core is myocardium around dark blood:
   // a black-blood study read as bright blood (the phantom's: 41 %), which would otherwise be fitted inside out.
+  const SliceMask seedSection = Component(labels[seedSlice], W, H, seed->Label);
   if (bright)
   {
-    const SliceMask section = Component(labels[seedSlice], W, H, seed->Label);
-    const double    hole = 1.0 - static_cast<double>(section.Count()) / static_cast<double>(FillHoles(section).Count());
+    const double hole =
+      1.0 - static_cast<double>(seedSection.Count()) / static_cast<double>(FillHoles(seedSection).Count());
     if (hole > 0.25)
     {
       itkExceptionMacro(
@@ -872,7 +886,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   // Follow the cavity through the slices on the mean image.
   std::vector<SliceMask> region(S);
   std::vector<char>      inRun(S, 0), openRing(S, 0);
-  region[seedSlice] = Component(labels[seedSlice], W, H, seed->Label);
+  region[seedSlice] = seedSection;
   inRun[seedSlice] = 1;
   for (const int step : { 1, -1 })
   {
@@ -964,19 +978,7 @@ LeftVentricleInitializer<TSequence>::Compute()
       {
         continue;
       }
-      const SliceMask blood = bloodMask(values, threshold[k]).And(allowed[k]);
-      int             count = 0;
-      const auto      label = Label(blood, count);
-      size_t          overlap = 0;
-      const int       c = MostOverlapping(label, count, core[k], overlap);
-      if (c > 0)
-      {
-        area[k][t] = Component(label, W, H, c).Count() * sx * sy;
-      }
-      else if (openRing[k])
-      {
-        area[k][t] = openSection(values, threshold[k], allowed[k], core[k]).Count() * sx * sy;
-      }
+      area[k][t] = sectionOf(values, threshold[k], allowed[k], core[k], openRing[k]).Count() * sx * sy;
     }
   }
   // The LV slices: those whose blood area follows the mid-ventricle's.
@@ -1101,20 +1103,7 @@ LeftVentricleInitializer<TSequence>::Compute()
         {
           shaded[i] = values[i] / gain[i];
         }
-        SliceMask  m = bloodMask(shaded, level).And(limit);
-        int        count = 0;
-        const auto label = Label(m, count);
-        size_t     overlap = 0;
-        const int  c = MostOverlapping(label, count, core[k], overlap);
-        SliceMask  section(W, H);
-        if (c > 0)
-        {
-          section = Component(label, W, H, c);
-        }
-        else if (openRing[k])
-        {
-          section = openSection(shaded, level, limit, core[k]);
-        }
+        const SliceMask section = sectionOf(shaded, level, limit, core[k], openRing[k]);
         return section.Count() == 0 ? section : ConvexHull(StarShape(FillHoles(section), sx, sy));
       };
       const SliceMask first = outline(threshold[k]);
