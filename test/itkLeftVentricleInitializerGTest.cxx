@@ -19,6 +19,7 @@
 #include "dbmSunnybrook.h"
 #include "dbmTestHelpers.h"
 #include "itkCardiacPhantomImageSource.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "itkLeftVentricleInitializer.h"
 #include "itkLeftVentricleModelSource.h"
 #include "itkVentricularFunction.h"
@@ -26,6 +27,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
 #include <tuple>
 
 namespace
@@ -404,4 +408,60 @@ TEST(LeftVentricleInitializer, AModalityThatDoesNotFitTheImageIsAnError)
     EXPECT_NE(text.find(std::get<2>(c)), std::string::npos) << text;
     EXPECT_NE(text.find("modality"), std::string::npos) << text;
   }
+}
+
+TEST(LeftVentricleInitializer, MissingImagesAreErrors)
+{
+  // A blank image (one value throughout) is data missing from the study. Before the check, the bFFE phantom with
+  // its middle slice blanked went through CardiacMotionAnalysis to EDV 46 mL and EF 38.6 % (exact 120.8 mL,
+  // 54.7 %), and with a frame blanked its fit diverged with a message about the material. Blank slices at the
+  // stack's ends are padding and change nothing.
+  auto source = SourceType::New();
+  source->SetGridPreset(SourceType::GridPresetType::BFFE256x256x18);
+  const auto sequence = Render(source, false);
+  const auto size = sequence->GetLargestPossibleRegion().GetSize();
+  const auto blanked = [&](const std::function<bool(unsigned int, unsigned int)> & blank, float value) {
+    auto copy = SequenceType::New();
+    copy->CopyInformation(sequence);
+    copy->SetRegions(sequence->GetLargestPossibleRegion());
+    copy->Allocate();
+    itk::ImageRegionConstIterator<SequenceType>     from(sequence, sequence->GetLargestPossibleRegion());
+    itk::ImageRegionIteratorWithIndex<SequenceType> to(copy, copy->GetLargestPossibleRegion());
+    for (; !to.IsAtEnd(); ++to, ++from)
+      to.Set(blank(to.GetIndex()[2], to.GetIndex()[3]) ? value : from.Get());
+    return copy;
+  };
+  const auto computed = [](const SequenceType * s) {
+    auto initializer = InitializerType::New();
+    initializer->SetSequence(s);
+    return initializer;
+  };
+  const unsigned int middle = size[2] / 2;
+  for (const auto & c :
+       { std::make_pair(blanked([](unsigned int, unsigned int t) { return t == 2; }, 0.0f),
+                        std::string("frame 2 is blank (every pixel 0): a phase is missing")),
+         std::make_pair(blanked([&](unsigned int k, unsigned int) { return k == middle; }, 7.0f),
+                        "slice " + std::to_string(middle) +
+                          " is blank in every frame (every pixel 7), between slices 0 and " +
+                          std::to_string(size[2] - 1)),
+         std::make_pair(blanked([&](unsigned int k, unsigned int t) { return k == middle && t == 1; }, 0.0f),
+                        "slice " + std::to_string(middle) + " of frame 1 is blank (every pixel 0), between slices " +
+                          std::to_string(middle - 1) + " and " + std::to_string(middle + 1)) })
+  {
+    auto              initializer = computed(c.first);
+    const std::string text = dbm_test::ExceptionText([&] { initializer->Compute(); });
+    EXPECT_NE(text.find(c.second), std::string::npos) << text;
+  }
+  // Padding: a blank slice at each end of the stack. The ventricle found is the one found without them.
+  auto whole = computed(sequence);
+  whole->Compute();
+  auto padded = computed(blanked([&](unsigned int k, unsigned int) { return k == 0 || k == size[2] - 1; }, 0.0f));
+  EXPECT_NO_THROW(padded->Compute());
+  EXPECT_LT(padded->GetCentre().EuclideanDistanceTo(whole->GetCentre()), 1e-9);
+  EXPECT_NEAR(padded->GetEndDiastolicVolume(), whole->GetEndDiastolicVolume(), 1e-9);
+  // A non-finite value is named with its frame.
+  auto nan = computed(
+    blanked([](unsigned int k, unsigned int t) { return k == 4 && t == 3; }, std::numeric_limits<float>::quiet_NaN()));
+  const std::string text = dbm_test::ExceptionText([&] { nan->Compute(); });
+  EXPECT_NE(text.find("non-finite value at frame 3"), std::string::npos) << text;
 }

@@ -89,8 +89,10 @@ operator<<(std::ostream & out, const LeftVentricleInitializerEnums::Modality val
  * ConfigureBoundarySearch (intensity ranges and gradient thresholds from the measured levels, per modality, and a
  * minimum wall of one in-plane pixel that matches may not cross).
  * Every value can be overridden by the caller. Errors (itk::ExceptionObject): no sequence, fewer than 3
- * frames or 2 slices, a sequence whose values are not finite, no LV-like cavity in the middle slices, a
- * bright-blood seed that is a ring around a dark core.
+ * frames or 2 slices, a sequence whose values are not finite, images missing (a frame blank on every slice, a
+ * slice blank in every frame between slices that are not, an image blank between its two neighbours; blank slices
+ * at the stack's ends are padding), no LV-like cavity in the middle slices, a bright-blood seed that is a ring
+ * around a dark core.
  *
  * \ingroup DeformableBiomechanicalModels
  */

@@ -659,6 +659,9 @@ LeftVentricleInitializer<TSequence>::Compute()
   // bright myocardium there surrounds them at every level the base ever reaches.
   std::vector<double> mean(sliceSize * S, 0.0), re(sliceSize * S, 0.0), im(sliceSize * S, 0.0);
   std::vector<double> maximum(sliceSize * S, -std::numeric_limits<double>::max());
+  // Each image's range (slice k of frame t at k * T + t): a blank image is a missing one, not a heart.
+  std::vector<double> imageLow(static_cast<size_t>(S) * T, std::numeric_limits<double>::max());
+  std::vector<double> imageHigh(static_cast<size_t>(S) * T, -std::numeric_limits<double>::max());
   for (unsigned int t = 0; t < T; ++t)
   {
     const auto                            frame = SequenceFrameExtractor<SequenceType>::Extract(m_Sequence, t);
@@ -673,8 +676,62 @@ LeftVentricleInitializer<TSequence>::Compute()
       }
       mean[i] += v / T;
       maximum[i] = std::max(maximum[i], v);
+      const size_t image = (i / sliceSize) * T + t;
+      imageLow[image] = std::min(imageLow[image], v);
+      imageHigh[image] = std::max(imageHigh[image], v);
       re[i] += v * c;
       im[i] += v * s;
+    }
+  }
+  // Blank images (one value throughout) in a sequence that is not blank throughout are data missing from the study,
+  // and analysing around them would give volumes of another heart: a frame blank on every slice, a slice blank in
+  // every frame between slices that are not, an image blank between its two neighbours in the frame. Slices blank
+  // at either end of the stack are padding, or lie beyond a noise-free heart, and are left to the analysis.
+  {
+    const auto blank = [&](unsigned int k, unsigned int t) {
+      return imageLow[static_cast<size_t>(k) * T + t] == imageHigh[static_cast<size_t>(k) * T + t];
+    };
+    const auto        value = [&](unsigned int k, unsigned int t) { return imageLow[static_cast<size_t>(k) * T + t]; };
+    std::vector<bool> blankThroughout(S, true);
+    unsigned int      firstImaged = S, lastImaged = 0;
+    for (unsigned int k = 0; k < S; ++k)
+    {
+      for (unsigned int t = 0; t < T; ++t)
+        blankThroughout[k] = blankThroughout[k] && blank(k, t);
+      if (!blankThroughout[k])
+      {
+        firstImaged = std::min(firstImaged, k);
+        lastImaged = k;
+      }
+    }
+    for (unsigned int t = 0; t < T && firstImaged < S; ++t)
+    {
+      bool everySlice = true;
+      for (unsigned int k = firstImaged; k <= lastImaged && everySlice; ++k)
+        everySlice = blank(k, t);
+      if (everySlice)
+      {
+        itkExceptionMacro("frame " << t << " is blank (every pixel " << value(firstImaged, t)
+                                   << "): a phase is missing from the sequence");
+      }
+    }
+    for (unsigned int k = firstImaged + 1; k < lastImaged && firstImaged < S; ++k)
+    {
+      if (blankThroughout[k])
+      {
+        itkExceptionMacro("slice " << k << " is blank in every frame (every pixel " << value(k, 0)
+                                   << "), between slices " << firstImaged << " and " << lastImaged
+                                   << " that are not: a slice is missing from the sequence");
+      }
+      for (unsigned int t = 0; t < T; ++t)
+      {
+        if (blank(k, t) && !blank(k - 1, t) && !blank(k + 1, t))
+        {
+          itkExceptionMacro("slice " << k << " of frame " << t << " is blank (every pixel " << value(k, t)
+                                     << "), between slices " << k - 1 << " and " << k + 1
+                                     << " that are not: an image is missing from the sequence");
+        }
+      }
     }
   }
   // The heart: where the first harmonic is largest, in the central slices.
