@@ -21,6 +21,11 @@
 #include "itk_zlib.h"
 #include "itksys/SystemTools.hxx"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 namespace itk
@@ -66,6 +71,93 @@ DecompressedSize(const std::string & fileName, SizeValueType enough)
   gzclose(file);
   return total;
 }
+// The first `count` bytes of a file, decompressed if it is gzip (fewer if the file is shorter).
+std::string
+LeadingBytes(const std::string & fileName, unsigned int count)
+{
+  gzFile file = gzopen(fileName.c_str(), "rb"); // reads a file that is not gzip as it is
+  if (file == nullptr)
+  {
+    itkGenericExceptionMacro("cannot open '" << fileName << "' for reading");
+  }
+  std::string bytes(count, '\0');
+  const int   n = gzread(file, &bytes[0], count);
+  gzclose(file);
+  bytes.resize(n > 0 ? static_cast<size_t>(n) : 0);
+  return bytes;
+}
+
+// A NIfTI-1 header's voxel size and sform, which ITK 5.2 takes on trust: a zero voxel size makes its reader
+// fail on "orthonormal direction cosines" or yields an image of zero spacing. Throws naming the field and value.
+void
+CheckNiftiGeometry(const std::string & fileName)
+{
+  const std::string header = LeadingBytes(fileName, 348);
+  if (header.size() < 348)
+  {
+    return; // too short for a header: the reader says so
+  }
+  const auto raw = [&](size_t offset, size_t size, bool swap) {
+    std::string b = header.substr(offset, size);
+    if (swap)
+    {
+      std::reverse(b.begin(), b.end());
+    }
+    return b;
+  };
+  const auto asInt = [&](size_t offset, bool swap) {
+    int32_t v;
+    std::memcpy(&v, raw(offset, 4, swap).data(), 4);
+    return v;
+  };
+  const auto asShort = [&](size_t offset, bool swap) {
+    int16_t v;
+    std::memcpy(&v, raw(offset, 2, swap).data(), 2);
+    return v;
+  };
+  const auto asFloat = [&](size_t offset, bool swap) {
+    float v;
+    std::memcpy(&v, raw(offset, 4, swap).data(), 4);
+    return static_cast<double>(v);
+  };
+  bool swap = false;
+  if (asInt(0, false) != 348)
+  {
+    swap = true;
+    if (asInt(0, true) != 348)
+    {
+      return; // not NIfTI-1 (NIfTI-2, Analyze): left to the reader
+    }
+  }
+  const int dimensions = std::min<int>(3, asShort(40, swap));
+  for (int i = 1; i <= dimensions; ++i)
+  {
+    const double pixdim = asFloat(76 + 4 * i, swap);
+    if (!(std::abs(pixdim) > 0.0) || !std::isfinite(pixdim))
+    {
+      itkGenericExceptionMacro("'" << fileName << "' declares a voxel size of " << pixdim << " mm along axis " << i - 1
+                                   << " (pixdim[" << i << "]); a voxel size must be finite and non-zero");
+    }
+  }
+  if (asShort(254, swap) > 0) // sform_code: the sform gives the geometry
+  {
+    for (int j = 0; j < dimensions; ++j)
+    {
+      double norm = 0.0;
+      for (int row = 0; row < 3; ++row)
+      {
+        const double v = asFloat(280 + 16 * row + 4 * j, swap);
+        norm += std::isfinite(v) ? v * v : std::numeric_limits<double>::quiet_NaN();
+      }
+      if (!(norm > 0.0) || !std::isfinite(norm))
+      {
+        itkGenericExceptionMacro("'" << fileName << "' has an sform whose column " << j << " (the voxel axis " << j
+                                     << " in millimetres) has length " << std::sqrt(norm)
+                                     << "; it must be finite and non-zero");
+      }
+    }
+  }
+}
 } // namespace
 
 void
@@ -80,9 +172,13 @@ ImageFileIntegrity::CheckReadable(const std::string & fileName)
   {
     itkGenericExceptionMacro("cannot read '" << fileName << "' as an image (no ITK image IO recognises it)");
   }
+  const std::string lower = itksys::SystemTools::LowerCase(fileName);
+  if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
+  {
+    CheckNiftiGeometry(fileName);
+  }
   io->SetFileName(fileName);
   io->ReadImageInformation();
-  const std::string lower = itksys::SystemTools::LowerCase(fileName);
   // A single-file NIfTI-1 image keeps its data at vox_offset >= 352 (the 348-byte header, 4 bytes of extension
   // flags); a larger offset only makes this bound weaker, never wrong.
   const SizeValueType header = EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz") ? 352 : 0;

@@ -38,6 +38,8 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <random>
@@ -565,6 +567,29 @@ TEST(ImageFileIntegrity, CutShortFilesAndFailedWritesAreErrors)
   WriteText(header, huge);
   text = ExceptionText([&] { itk::ImageFileIntegrity::CheckReadable(header); });
   EXPECT_NE(text.find("declares 4294967296 bytes"), std::string::npos) << text;
+
+  // A zero voxel size (pixdim[2], float at bytes 84-87), and an sform with a zero column (srow_x[1], srow_y[1],
+  // srow_z[1] at bytes 284, 300, 316; sform_code at 254 set).
+  std::string flat = bytes;
+  const float zero = 0.0f, one = 1.0f;
+  std::memcpy(&flat[84], &zero, 4);
+  const std::string flatFile = dbm_test::ScratchPath("flat.nii");
+  WriteText(flatFile, flat);
+  text = ExceptionText([&] { itk::ImageFileIntegrity::CheckReadable(flatFile); });
+  EXPECT_NE(text.find("flat.nii' declares a voxel size of 0 mm along axis 1 (pixdim[2])"), std::string::npos) << text;
+  std::string   sheared = bytes;
+  const int16_t sform = 1;
+  std::memcpy(&sheared[254], &sform, 2);
+  for (unsigned int row = 0; row < 3; ++row)
+  {
+    std::memcpy(&sheared[280 + 16 * row], &one, 4);
+    std::memcpy(&sheared[284 + 16 * row], &zero, 4);
+  }
+  const std::string shearedFile = dbm_test::ScratchPath("sheared.nii");
+  WriteText(shearedFile, sheared);
+  text = ExceptionText([&] { itk::ImageFileIntegrity::CheckReadable(shearedFile); });
+  EXPECT_NE(text.find("has an sform whose column 1 (the voxel axis 1 in millimetres) has length 0"), std::string::npos)
+    << text;
 
   // A .nii.gz cut in half: the gzip stream ends early.
   std::ifstream     gin(gz.c_str(), std::ios::binary);

@@ -38,6 +38,9 @@ namespace itk
  *
  * Checked: .nii (file size against the 348-byte header plus the declared data) and gzip-compressed files
  * (.nii.gz and any other .gz: the decompressed size, counted without keeping it, and the stream's integrity).
+ * A NIfTI-1 header's geometry too: a zero or non-finite voxel size (pixdim[1..3]), or an sform with a zero or
+ * non-finite column, is an error naming the field and its value (ITK 5.2's reader reports the first as "ITK only
+ * supports orthonormal direction cosines", without the file, or reads an image of zero spacing).
  * Other formats and DICOM folders are left to their readers.
  *
  * \ingroup DeformableBiomechanicalModels
