@@ -24,9 +24,11 @@
 #include <gtest/gtest.h>
 
 #include "itkCommand.h"
+#include "itkImageRegionIteratorWithIndex.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace
 {
@@ -200,4 +202,25 @@ TEST(TemporalMeshTracker, EventsAbortAndErrorsNameTheFrame)
   (void)tracker->GetOutput(11);
   text = dbm_test::ExceptionText([&] { tracker->Update(); });
   EXPECT_NE(text.find("output 11 was requested but the sequence has 8 frames"), std::string::npos) << text;
+
+  // A frame blank or not finite is data missing from the study, named as such rather than as a fit that diverged
+  // (the blank frame before the check: "diverged at step 49 ... lower ExternalWeight").
+  source->UpdateLargestPossibleRegion();
+  for (const float value : { 0.0f, std::numeric_limits<float>::quiet_NaN() })
+  {
+    auto damaged = SequenceType::New();
+    damaged->CopyInformation(source->GetOutput());
+    damaged->SetRegions(source->GetOutput()->GetLargestPossibleRegion());
+    damaged->Allocate();
+    itk::ImageRegionConstIterator<SequenceType>     from(source->GetOutput(), damaged->GetLargestPossibleRegion());
+    itk::ImageRegionIteratorWithIndex<SequenceType> to(damaged, damaged->GetLargestPossibleRegion());
+    for (; !to.IsAtEnd(); ++to, ++from)
+      to.Set(to.GetIndex()[3] == 2 && (value == 0.0f || to.GetIndex()[0] == 5) ? value : from.Get());
+    auto damagedTracker = QuickTracker(damaged, source->GetModifiablePhantom());
+    text = dbm_test::ExceptionText([&] { damagedTracker->Update(); });
+    EXPECT_NE(text.find(value == 0.0f ? "frame 2 is blank (every pixel 0): a phase is missing"
+                                      : "frame 2 has the non-finite value nan at voxel 5"),
+              std::string::npos)
+      << text;
+  }
 }

@@ -90,8 +90,9 @@ extern DeformableBiomechanicalModels_EXPORT std::ostream &
  * frame's plane at once is tried again with the base brought there in 2, then 4 sub-steps (a plane estimated from
  * thick slices can move by a whole slice between frames; GetFramesFittedInSubSteps); a frame whose fit still
  * fails (divergence, too few matches) is an itk::ExceptionObject that names the frame and carries the stage's
- * message (with the step); no partial result is returned. GetIterationsPerFrame and GetFramesAtIterationCap report
- * convergence.
+ * message (with the step); no partial result is returned. A frame that is blank (one value throughout) or holds a
+ * non-finite value is an error naming it before it is fitted. GetIterationsPerFrame and GetFramesAtIterationCap
+ * report convergence.
  *
  * \ingroup DeformableBiomechanicalModels
  */

@@ -321,11 +321,34 @@ TemporalMeshTracker<TImage4D>::GenerateData()
     }
   };
 
+  // Each frame as it is requested: a blank or non-finite one is data missing from the study, which the fit would
+  // only report as a divergence.
+  const auto frameAt = [this](unsigned int t) {
+    auto                                  frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), t);
+    const typename FrameType::PixelType * p = frame->GetBufferPointer();
+    const SizeValueType                   n = frame->GetBufferedRegion().GetNumberOfPixels();
+    bool                                  blank = true;
+    for (SizeValueType i = 0; i < n; ++i)
+    {
+      if (!std::isfinite(static_cast<double>(p[i])))
+      {
+        itkExceptionMacro("frame " << t << " has the non-finite value " << p[i] << " at voxel " << i);
+      }
+      blank = blank && p[i] == p[0];
+    }
+    if (n > 0 && blank)
+    {
+      itkExceptionMacro("frame " << t << " is blank (every pixel " << p[0]
+                                 << "): a phase is missing from the sequence");
+    }
+    return frame;
+  };
+
   // The start frame: the input as it is, or registered and fitted from the initial transform.
   m_DeformableFilter->SetCollapseReferencePositions({});
   ModelPointer startFit = ModelType::New();
   {
-    auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), s);
+    auto frame = frameAt(s);
     if (m_InitialTransform)
     {
       this->HoldBase(s);
@@ -367,7 +390,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   {
     const unsigned int t = (s + k) % N;
     checkAbort(t);
-    auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), t);
+    auto frame = frameAt(t);
     forward[t] = this->Track(forward[(t + N - 1) % N], startRest, frame, t);
     step(PassType::Forward, t);
   }
@@ -381,7 +404,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
     {
       const unsigned int t = (s + N - k) % N;
       checkAbort(t);
-      auto frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), t);
+      auto frame = frameAt(t);
       backward[t] = this->Track(backward[(t + 1) % N], startRest, frame, t);
       step(PassType::Backward, t);
     }
