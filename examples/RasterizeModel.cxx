@@ -25,6 +25,7 @@
 #include "itkBiomechanicalModelFileWriter.h"
 #include "itkImageToModelDataFilter.h"
 #include "itkMeshToImageRasterizer.h"
+#include "itkModelImageOverlap.h"
 
 #include "itkImageFileIntegrity.h"
 #include "itkImageFileWriter.h"
@@ -102,6 +103,9 @@ main(int argc, char * argv[])
     modelReader->SetFileName(argv[1]);
     modelReader->Update();
     const auto image = dbm_example::ReadFrame(argv[2], phase);
+    // The rasterizer fills a region the mesh does not reach with OutsideValue, as a streamed chunk must; for the
+    // whole image that is a wrong image or a model not placed in its space.
+    itk::ModelImageOverlap::Check(modelReader->GetOutput(), image.GetPointer(), "RasterizeModel");
 
     using IdImageType = itk::Image<int, 3>;
     auto rasterizer = itk::MeshToImageRasterizer<IdImageType>::New();
