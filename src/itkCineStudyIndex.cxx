@@ -296,11 +296,16 @@ CineStudyIndex::Scan(const std::string & directory, const std::string & seriesIn
       const double kb = byTrigger ? files[p + 1]->Trigger : files[p + 1]->Instance;
       if (ka == kb || (!byTrigger && !std::isfinite(ka)))
       {
-        itkGenericExceptionMacro("cine reader: files " << files[p]->Path << " and " << files[p + 1]->Path
-                                                       << " are at the same slice (position " << positions[k]
-                                                       << " mm) and "
-                                                       << (byTrigger ? "trigger time " : "instance number ") << ka
-                                                       << "; which phase each is cannot be told");
+        itkGenericExceptionMacro(
+          "cine reader: files " << files[p]->Path << " and " << files[p + 1]->Path
+                                << " are at the same slice (position " << positions[k] << " mm) and "
+                                << (byTrigger ? "trigger time " : "instance number ") << ka
+                                << "; which phase each is cannot be told"
+                                << (files[p]->Series != files[p + 1]->Series
+                                      ? " (they belong to series " + files[p]->Series + " and " + files[p + 1]->Series +
+                                          ", acquired at the same position: choose one with "
+                                          "SetSeriesInstanceUID, --series in the programs)"
+                                      : std::string()));
       }
     }
     if (files.size() != slices[0].size())

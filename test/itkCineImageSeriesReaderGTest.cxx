@@ -68,6 +68,8 @@ struct WriteOptions
   unsigned int skipPhaseOf{ 1000 }; // this slice loses its last phase
   bool         shear{ false };      // slice 3 moved in plane
   bool         duplicate{ false };  // slice 2 phase 1 written twice at the same trigger time
+  bool         keepFolder{ false }; // add to what the folder holds
+  std::string  prefix{ "IM" };      // of the file names
 };
 
 // Writes every (slice, phase) of the study as one DICOM file with its position, orientation, trigger time and
@@ -75,7 +77,8 @@ struct WriteOptions
 void
 WriteStudy(const StoredSequenceType * study, const std::string & folder, const WriteOptions & o)
 {
-  itksys::SystemTools::RemoveADirectory(folder);
+  if (!o.keepFolder)
+    itksys::SystemTools::RemoveADirectory(folder);
   itksys::SystemTools::MakeDirectory(folder);
   const auto   size = study->GetLargestPossibleRegion().GetSize();
   std::mt19937 rng(7);
@@ -126,7 +129,8 @@ WriteStudy(const StoredSequenceType * study, const std::string & folder, const W
       auto writer = itk::ImageFileWriter<SliceType>::New();
       writer->SetImageIO(io);
       writer->SetInput(slice);
-      const std::string name = folder + "/IM" + std::to_string(rng() % 1000000) + "_" + std::to_string(written++);
+      const std::string name =
+        folder + "/" + o.prefix + std::to_string(rng() % 1000000) + "_" + std::to_string(written++);
       writer->SetFileName(name);
       writer->Update();
       if (o.duplicate && k == 2 && p == 1)
@@ -261,6 +265,28 @@ TEST(CineImageSeriesReader, BadStudiesAreErrorsThatNameTheFileOrSlice)
   WriteStudy(study, folder, o);
   text = ReadError(folder);
   EXPECT_NE(text.find("are at the same slice"), std::string::npos) << text;
+
+  // The same stack acquired twice, as two series in one folder: which to read is the user's choice, and the
+  // message says how to make it; either series alone reads.
+  WriteStudy(study, folder, WriteOptions());
+  o = WriteOptions();
+  o.series += ".2";
+  o.keepFolder = true;
+  o.prefix = "IMB";
+  WriteStudy(study, folder, o);
+  text = ReadError(folder);
+  EXPECT_NE(text.find("are at the same slice"), std::string::npos) << text;
+  EXPECT_NE(text.find("(they belong to series "), std::string::npos) << text;
+  EXPECT_NE(text.find(o.series), std::string::npos) << text;
+  EXPECT_NE(text.find("choose one with SetSeriesInstanceUID"), std::string::npos) << text;
+  for (const std::string & series : { WriteOptions().series, o.series })
+  {
+    auto reader = ReaderType::New();
+    reader->SetDirectory(folder);
+    reader->SetSeriesInstanceUID(series);
+    ASSERT_NO_THROW(reader->Update()) << series;
+    EXPECT_EQ(reader->GetOutput()->GetLargestPossibleRegion().GetSize(), study->GetLargestPossibleRegion().GetSize());
+  }
 
   // A series that no file has; a series with two orientations.
   WriteStudy(study, folder, WriteOptions());
