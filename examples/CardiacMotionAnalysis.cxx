@@ -287,6 +287,8 @@ main(int argc, char * argv[])
     analyzer->SetNormalizeSliceIntensities(normalizeSlices);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
     analyzer->Initialize();
+    for (const auto & w : analyzer->GetWarnings())
+      std::cerr << "warning: " << w << "\n";
     const auto * init = analyzer->GetModifiableInitializer();
     std::cerr << "initialise: ED frame " << init->GetEndDiastolicFrame() << ", ES frame " << init->GetEndSystolicFrame()
               << ", LV on slices " << init->GetApicalSlice() << "-" << init->GetBasalSlice() << ", cavity "

@@ -148,6 +148,8 @@ MeasureStudy(const std::string & input, const std::string & modality, const std:
                            : modality == "spect" ? InitializerType::ModalityType::SPECT
                                                  : InitializerType::ModalityType::BrightBloodMR);
   initializer->Compute();
+  if (!initializer->GetModalityWarning().empty())
+    std::cerr << "warning: " << initializer->GetModalityWarning() << "\n";
   std::cerr << "measured from the study: LV centre " << initializer->GetCentre() << " mm, long axis (apex to base) "
             << initializer->GetLongAxis() << ", blood " << initializer->GetBloodIntensity() << ", myocardium "
             << initializer->GetMyocardiumIntensity() << ", ED frame " << initializer->GetEndDiastolicFrame() << "\n";

@@ -555,6 +555,7 @@ TEST(CardiacMotionAnalyzer, SetsUpBothStagesFromTheInitializer)
                    pixel);
   EXPECT_DOUBLE_EQ(tracker->GetModifiableDeformableFilter()->GetModifiableBoundarySearch()->GetMinimumWallThickness(),
                    pixel);
+  EXPECT_TRUE(analyzer->GetWarnings().empty());
   analyzer->HoldApexOff();
   analyzer->Initialize();
   EXPECT_FALSE(tracker->GetModifiableRegistration()->GetHasApexPlane());
@@ -568,6 +569,23 @@ TEST(CardiacMotionAnalyzer, SetsUpBothStagesFromTheInitializer)
   analyzer->Initialize();
   EXPECT_FALSE(tracker->GetModifiableRegistration()->GetHasApexPlane());
   EXPECT_FALSE(tracker->GetModifiableDeformableFilter()->GetHasApexPlane());
+  EXPECT_TRUE(analyzer->GetWarnings().empty());
+  // SPECT read as bright blood is not told by the image (its seed is the bright apical wall, without holes): the
+  // voxels, 4.5 mm against at most 3 in cine MR, are, and the warning says so from Initialize() on.
+  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::BrightBlood));
+  analyzer->Initialize();
+  ASSERT_EQ(analyzer->GetWarnings().size(), 1u);
+  EXPECT_NE(analyzer->GetWarnings()[0].find("the pixels are 4.5 mm in-plane, coarser than cine MR"), std::string::npos)
+    << analyzer->GetWarnings()[0];
+  EXPECT_NE(analyzer->GetWarnings()[0].find("set the modality to SPECT"), std::string::npos);
+  // And black-blood MR read as SPECT (both show a dark cavity in a bright wall) the other way round.
+  auto black = dbm_tracking::Sequence(dbm_registration::Modality::BlackBlood);
+  analyzer->SetSequence(black->GetOutput());
+  analyzer->SetModality(AnalyzerModality(dbm_registration::Modality::SPECT));
+  analyzer->Initialize();
+  ASSERT_EQ(analyzer->GetWarnings().size(), 1u);
+  EXPECT_NE(analyzer->GetWarnings()[0].find("mm in-plane, finer than SPECT"), std::string::npos)
+    << analyzer->GetWarnings()[0];
 }
 
 TEST(CardiacMotionAnalyzer, UsageErrorsAreExplained)

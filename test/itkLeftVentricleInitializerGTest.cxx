@@ -159,6 +159,7 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
             << lean << " deg" << std::endl;
   EXPECT_LT(axisError, std::max(10.0, lean + 4.0));
   EXPECT_LT(std::abs(volumeError), 0.15);
+  EXPECT_EQ(initializer->GetModalityWarning(), "");
   EXPECT_EQ(initializer->GetEndDiastolicFrame(), 0u);
   EXPECT_EQ(initializer->GetEndSystolicFrame(), es);
   // Levels within 20 % of the tissues' (shading moves them about the mean by up to 15 %).
@@ -351,6 +352,7 @@ TEST(LeftVentricleInitializer, FindsTheVentricleOfTheSunnybrookPatients)
               << initializer->GetWallThickness() << " mm" << std::endl;
     EXPECT_LT(centreError, 5.0);
     EXPECT_LT(axisError, 15.0);
+    EXPECT_EQ(initializer->GetModalityWarning(), "") << name;
     EXPECT_NEAR(initializer->GetBloodIntensity() / median(blood), 1.0, 0.2);
     EXPECT_NEAR(initializer->GetMyocardiumIntensity() / median(myocardium), 1.0, 0.2);
     // The README's frames, or a neighbour whose blood volume is within 3 %.

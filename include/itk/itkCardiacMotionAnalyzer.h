@@ -51,7 +51,9 @@ namespace itk
  * measures it as expert contours are measured, the fitted cavity's section on given slices times the slice
  * spacing.
  *
- * Warnings (GetWarnings) say when a stage stopped at its iteration cap, or a frame's blend was not used.
+ * Warnings (GetWarnings) say when a stage stopped at its iteration cap, or a frame's blend was not used; from
+ * Initialize() on, also when the voxels do not fit the modality (LeftVentricleInitializer::GetModalityWarning:
+ * SPECT read as bright blood is otherwise fitted inside out without a word).
  *
  * \ingroup DeformableBiomechanicalModels
  */
@@ -244,6 +246,7 @@ private:
   std::vector<StrainMeans>                m_GlobalStrains;
   Summary                                 m_Summary;
   std::vector<std::string>                m_Warnings;
+  std::vector<std::string>                m_InitializationWarnings; // kept by Track()
   bool                                    m_Initialized{ false };
 };
 } // namespace itk

@@ -27,6 +27,7 @@
 #include "itkObject.h"
 
 #include <ostream>
+#include <string>
 #include <vector>
 
 namespace itk
@@ -165,6 +166,11 @@ public:
       m_EndocardialRadius, m_EndocardialLongRadius, m_BaseHeight);
   }
   itkGetConstMacro(WallThickness, double);
+  /** Empty, or why the voxels do not fit the modality: cine MR is acquired with in-plane pixels of 3 mm at most
+   * (under 2 mm by the usual protocols), SPECT with voxels of 3-7 mm, so pixels coarser than 3.5 mm read as MR, or
+   * finer than 2 mm read as SPECT, are probably the wrong modality. The image does not always tell: SPECT read as
+   * bright blood seeds on the bright apical wall, without holes, and would be fitted inside out without a word. */
+  itkGetConstReferenceMacro(ModalityWarning, std::string);
   /** Median intensities of the blood pool and of the myocardium at end-diastole. */
   itkGetConstMacro(BloodIntensity, double);
   itkGetConstMacro(MyocardiumIntensity, double);
@@ -232,6 +238,7 @@ private:
   double                              m_EndocardialLongRadius{ 0.0 };
   double                              m_BaseHeight{ 0.0 };
   double                              m_WallThickness{ 0.0 };
+  std::string                         m_ModalityWarning;
   double                              m_BloodIntensity{ 0.0 };
   double                              m_MyocardiumIntensity{ 0.0 };
   double                              m_SpheroidCentreOffset{ 0.0 }; // along the axis from m_Centre

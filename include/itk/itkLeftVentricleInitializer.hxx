@@ -36,6 +36,7 @@
 #include <deque>
 #include <limits>
 #include <numeric>
+#include <sstream>
 
 namespace itk
 {
@@ -641,6 +642,22 @@ LeftVentricleInitializer<TSequence>::Compute()
   if (!(sx > 0.0) || !(sy > 0.0) || !(sz > 0.0))
   {
     itkExceptionMacro("the sequence's spacing " << m_Sequence->GetSpacing() << " must be positive");
+  }
+  {
+    const double       inPlane = std::max(sx, sy);
+    std::ostringstream text;
+    if (m_Modality != ModalityType::SPECT && inPlane > 3.5)
+    {
+      text << "the pixels are " << inPlane
+           << " mm in-plane, coarser than cine MR (at most about 3 mm): if this is SPECT, set the modality to SPECT";
+    }
+    else if (m_Modality == ModalityType::SPECT && inPlane < 2.0)
+    {
+      text << "the pixels are " << inPlane
+           << " mm in-plane, finer than SPECT (3 mm or more): if this is cine MR, set the modality to bright or black "
+              "blood";
+    }
+    m_ModalityWarning = text.str();
   }
   const bool   bright = m_Modality == ModalityType::BrightBloodMR;
   const size_t sliceSize = static_cast<size_t>(X) * Y;
