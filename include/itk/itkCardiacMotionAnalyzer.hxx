@@ -353,6 +353,11 @@ CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) co
   os << indent << "SliceIntensityScales: " << m_Normalization->GetScales() << std::endl;
   os << indent << "StartModel: " << (m_StartModel ? "given" : "generic, fitted to the start frame") << std::endl;
   os << indent << "StartFrame: " << m_StartFrame << std::endl;
+  os << indent << "Warnings: " << m_Warnings.size() << std::endl;
+  for (const auto & w : m_Warnings)
+  {
+    os << indent.GetNextIndent() << w << std::endl;
+  }
   if (!m_Models.empty())
   {
     os << indent << "EDV " << m_Summary.Closed.EndDiastolicVolume / 1000 << " mL, ESV "

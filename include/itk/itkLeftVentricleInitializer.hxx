@@ -1804,6 +1804,7 @@ LeftVentricleInitializer<TSequence>::PrintSelf(std::ostream & os, Indent indent)
   os << indent << "Cavity: radius " << m_EndocardialRadius << " mm, long radius " << m_EndocardialLongRadius
      << " mm, base height " << m_BaseHeight << " mm, wall " << m_WallThickness << " mm" << std::endl;
   os << indent << "Levels: blood " << m_BloodIntensity << ", myocardium " << m_MyocardiumIntensity << std::endl;
+  os << indent << "ModalityWarning: " << (m_ModalityWarning.empty() ? "(none)" : m_ModalityWarning) << std::endl;
 }
 } // namespace itk
 
