@@ -25,7 +25,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <limits>
 #include <vector>
 
 namespace itk
@@ -97,57 +96,44 @@ CheckNiftiGeometry(const std::string & fileName)
   {
     return; // too short for a header: the reader says so
   }
-  const auto raw = [&](size_t offset, size_t size, bool swap) {
-    std::string b = header.substr(offset, size);
+  // A field of the header's type at its offset, in the file's byte order.
+  bool       swap = false;
+  const auto field = [&](auto type, size_t offset) {
+    std::string bytes = header.substr(offset, sizeof(type));
     if (swap)
     {
-      std::reverse(b.begin(), b.end());
+      std::reverse(bytes.begin(), bytes.end());
     }
-    return b;
+    std::memcpy(&type, bytes.data(), sizeof(type));
+    return type;
   };
-  const auto asInt = [&](size_t offset, bool swap) {
-    int32_t v;
-    std::memcpy(&v, raw(offset, 4, swap).data(), 4);
-    return v;
-  };
-  const auto asShort = [&](size_t offset, bool swap) {
-    int16_t v;
-    std::memcpy(&v, raw(offset, 2, swap).data(), 2);
-    return v;
-  };
-  const auto asFloat = [&](size_t offset, bool swap) {
-    float v;
-    std::memcpy(&v, raw(offset, 4, swap).data(), 4);
-    return static_cast<double>(v);
-  };
-  bool swap = false;
-  if (asInt(0, false) != 348)
+  if (field(int32_t{}, 0) != 348)
   {
     swap = true;
-    if (asInt(0, true) != 348)
+    if (field(int32_t{}, 0) != 348)
     {
       return; // not NIfTI-1 (NIfTI-2, Analyze): left to the reader
     }
   }
-  const int dimensions = std::min<int>(3, asShort(40, swap));
+  const int dimensions = std::min<int>(3, field(int16_t{}, 40));
   for (int i = 1; i <= dimensions; ++i)
   {
-    const double pixdim = asFloat(76 + 4 * i, swap);
+    const double pixdim = field(float{}, 76 + 4 * i);
     if (!(std::abs(pixdim) > 0.0) || !std::isfinite(pixdim))
     {
       itkGenericExceptionMacro("'" << fileName << "' declares a voxel size of " << pixdim << " mm along axis " << i - 1
                                    << " (pixdim[" << i << "]); a voxel size must be finite and non-zero");
     }
   }
-  if (asShort(254, swap) > 0) // sform_code: the sform gives the geometry
+  if (field(int16_t{}, 254) > 0) // sform_code: the sform gives the geometry
   {
     for (int j = 0; j < dimensions; ++j)
     {
       double norm = 0.0;
       for (int row = 0; row < 3; ++row)
       {
-        const double v = asFloat(280 + 16 * row + 4 * j, swap);
-        norm += std::isfinite(v) ? v * v : std::numeric_limits<double>::quiet_NaN();
+        const double v = field(float{}, 280 + 16 * row + 4 * j);
+        norm += v * v; // a NaN or infinite entry leaves it non-finite
       }
       if (!(norm > 0.0) || !std::isfinite(norm))
       {
@@ -173,7 +159,8 @@ ImageFileIntegrity::CheckReadable(const std::string & fileName)
     itkGenericExceptionMacro("cannot read '" << fileName << "' as an image (no ITK image IO recognises it)");
   }
   const std::string lower = itksys::SystemTools::LowerCase(fileName);
-  if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
+  const bool        nifti = EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz");
+  if (nifti)
   {
     CheckNiftiGeometry(fileName);
   }
@@ -181,7 +168,7 @@ ImageFileIntegrity::CheckReadable(const std::string & fileName)
   io->ReadImageInformation();
   // A single-file NIfTI-1 image keeps its data at vox_offset >= 352 (the 348-byte header, 4 bytes of extension
   // flags); a larger offset only makes this bound weaker, never wrong.
-  const SizeValueType header = EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz") ? 352 : 0;
+  const SizeValueType header = nifti ? 352 : 0;
   const SizeValueType declared = static_cast<SizeValueType>(io->GetImageSizeInBytes());
   SizeValueType       held = 0;
   if (EndsWith(lower, ".gz"))

@@ -225,6 +225,9 @@ private:
   SlicePlane(unsigned int slice, Point<double, 3> & point, Vector<double, 3> & normal) const;
   void
   CheckSlice(unsigned int slice) const;
+  /** The warnings from Initialize() on (the initializer's modality warning), which Track() adds to. */
+  void
+  StartWarnings();
 
   typename SequenceType::ConstPointer     m_Sequence;
   ModalityType                            m_Modality{ ModalityType::BrightBloodMR };
@@ -246,7 +249,6 @@ private:
   std::vector<StrainMeans>                m_GlobalStrains;
   Summary                                 m_Summary;
   std::vector<std::string>                m_Warnings;
-  std::vector<std::string>                m_InitializationWarnings; // kept by Track()
   bool                                    m_Initialized{ false };
 };
 } // namespace itk

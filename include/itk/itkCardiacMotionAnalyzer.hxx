@@ -57,13 +57,7 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   m_Initializer->SetModality(m_Modality);
   // Compute() brings the sequence's information up to date (its size may be unknown before, when streamed).
   m_Initializer->Compute();
-  // The voxels tell MR from SPECT where the image cannot (LeftVentricleInitializer::GetModalityWarning).
-  m_InitializationWarnings.clear();
-  if (!m_Initializer->GetModalityWarning().empty())
-  {
-    m_InitializationWarnings.push_back(m_Initializer->GetModalityWarning());
-  }
-  m_Warnings = m_InitializationWarnings;
+  this->StartWarnings();
   // The fit reads the sequence through the slice normalisation, streamed frame by frame like the sequence itself.
   const SequenceType * analysed = m_Sequence;
   const auto &         scales = m_Initializer->GetSliceIntensityScales();
@@ -154,6 +148,18 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
 
 template <typename TSequence>
 void
+CardiacMotionAnalyzer<TSequence>::StartWarnings()
+{
+  // The voxels tell MR from SPECT where the image cannot (LeftVentricleInitializer::GetModalityWarning).
+  m_Warnings.clear();
+  if (!m_Initializer->GetModalityWarning().empty())
+  {
+    m_Warnings.push_back(m_Initializer->GetModalityWarning());
+  }
+}
+
+template <typename TSequence>
+void
 CardiacMotionAnalyzer<TSequence>::Track()
 {
   if (!m_Initialized)
@@ -161,7 +167,7 @@ CardiacMotionAnalyzer<TSequence>::Track()
     itkExceptionMacro("Initialize() first");
   }
   m_Tracker->Update();
-  m_Warnings = m_InitializationWarnings;
+  this->StartWarnings();
   for (const unsigned int t : m_Tracker->GetFramesAtIterationCap())
   {
     std::ostringstream text;

@@ -721,7 +721,7 @@ LeftVentricleInitializer<TSequence>::Compute()
         lastImaged = k;
       }
     }
-    for (unsigned int t = 0; t < T && firstImaged < S; ++t)
+    for (unsigned int t = 0; t < T && firstImaged < S; ++t) // (all blank: "does not change over time" below)
     {
       bool everySlice = true;
       for (unsigned int k = firstImaged; k <= lastImaged && everySlice; ++k)
@@ -732,7 +732,7 @@ LeftVentricleInitializer<TSequence>::Compute()
                                    << "): a phase is missing from the sequence");
       }
     }
-    for (unsigned int k = firstImaged + 1; k < lastImaged && firstImaged < S; ++k)
+    for (unsigned int k = firstImaged + 1; k < lastImaged; ++k)
     {
       if (blankThroughout[k])
       {
