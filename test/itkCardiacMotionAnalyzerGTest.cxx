@@ -285,17 +285,20 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 }
 
 // Only bright-blood MR (the cine MR of the users) meets issue 15's targets today. Black-blood MR with 10 mm
-// slices and 5 frames is here with what it reaches: its base plane, estimated from the slices, moves by a whole
-// slice from frame 0 to frame 1, and held there at once the fit diverged; the tracker brings it there in
-// sub-steps (EF 3.6 points low, volumes within 8.2 %, 1.96 mm, cycle closure 3.3 mm). Not in the list (see the
+// slices and 5 frames is here with what it reaches: EF 2.8 points low (ED within 1 %, ES 7 % large: the apical
+// cap does not contract), volumes within 6.8 %, 2.04 mm, 4 fits at their cap. Its base planes, read from the
+// myocardium's partial volume, are within 1.3 mm of the exact base, so none jumps a slice (the sub-steps are
+// tested below, with planes snapped to the slices). Its cycle closure is 8.7 mm: the forward pass's fit of the
+// last frame, whose cavity grows by 42 % in one frame, turns the model by 7-8 mm round its axis and ends 17 %
+// small (the blended result, 4/5 from the backward pass there, is within the volume bound). Not in the list (see the
 // README's limitations): SPECT with 20 % shading (EF within 0.4 point, but volumes 2-9 % large, myocardium 21-38 %
 // small, most fits at their cap).
 // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.076 (segment 6), Ecc 0.059, Ell 0.075 (the apical
-// cap, segment 17, whose material slides along walls that barely move), on black-blood 0.21, 0.12, 0.19: bounds
+// cap, segment 17, whose material slides along walls that barely move), on black-blood 0.20, 0.13, 0.20: bounds
 // just above. The bFFE Err bound holds for this noise draw: over 8 draws the worst Err is 0.065-0.138, Ecc and Ell
 // stay within theirs (doc/CardiacMotionAnalysis-measurements.md). Most of the systematic part is sliding along
 // the walls that the image does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below). Fits at
-// their cap: bFFE none, black-blood 2.
+// their cap: bFFE none, black-blood 4.
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
   // Per case: EF, volume, distance, strain (Err, Ecc, Ell), myocardium, closure, sub-steps, fits at cap, section.
@@ -310,14 +313,14 @@ INSTANTIATE_TEST_SUITE_P(
                                  0,
                                  0.05 },
                     PhantomCase{ dbm_registration::Modality::BlackBlood,
-                                 5.0,
-                                 0.09,
+                                 3.5,
+                                 0.08,
                                  1.75,
-                                 { 0.25, 0.14, 0.20 },
+                                 { 0.25, 0.14, 0.22 },
                                  0.09,
-                                 3.0,
-                                 true,
-                                 3,
+                                 8.0,
+                                 false,
+                                 4,
                                  0.07 }),
   ::testing::PrintToStringParamName());
 
@@ -365,6 +368,60 @@ Reordered(const dbm_tracking::SequenceType * study, bool reverseSlices, bool mir
   return reordered;
 }
 } // namespace
+
+// The tracker's sub-steps (TemporalMeshTracker::Track): base planes that move by a whole slice between frames, as
+// an estimate that does not resolve the base within a 10 mm slice gives, are reached in sub-steps, where the plain
+// fit diverged. Here the black-blood phantom's planes snapped to the nearest slice edge below them: 75 mm at ED,
+// 65 mm in systole (the exact base moves by 11 mm).
+TEST(TemporalMeshTracker, BringsABaseThatJumpsASliceToItsPlaneInSubSteps)
+{
+#ifdef DBM_SANITIZED
+  GTEST_SKIP() << "accuracy run of ten seconds: checked in the optimised build, not under the sanitizers";
+#endif
+  auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BlackBlood);
+  sequence->UpdateOutputInformation();
+  const itk::CardiacPhantom * phantom = sequence->GetModifiablePhantom();
+  auto                        analyzer = AnalyzerType::New();
+  analyzer->SetSequence(sequence->GetOutput());
+  analyzer->SetModality(AnalyzerType::ModalityType::BlackBloodMR);
+  analyzer->Initialize();
+  auto                planes = analyzer->GetModifiableTracker()->GetBasePlanes();
+  const auto *        image = sequence->GetOutput();
+  const double        sz = image->GetSpacing()[2];
+  std::vector<double> heights;
+  for (auto & plane : planes)
+  {
+    double s = 0.0;
+    for (unsigned int i = 0; i < 3; ++i)
+      s += (plane.Point[i] - image->GetOrigin()[i]) * plane.Normal[i];
+    const double snapped = (std::floor(s / sz - 0.5) + 0.5) * sz;
+    plane.Point += plane.Normal * (snapped - s);
+    heights.push_back(snapped);
+  }
+  analyzer->GetModifiableTracker()->SetBasePlanes(planes);
+  analyzer->Track();
+  analyzer->Quantify();
+  const auto & sub = analyzer->GetModifiableTracker()->GetFramesFittedInSubSteps();
+  ASSERT_FALSE(sub.empty());
+  const unsigned int N = analyzer->GetNumberOfFrames();
+  for (const unsigned int t : sub)
+  {
+    // Only a frame whose plane is a slice from a neighbour's needs them.
+    const double jump =
+      std::max(std::abs(heights[t] - heights[(t + 1) % N]), std::abs(heights[t] - heights[(t + N - 1) % N]));
+    EXPECT_NEAR(jump, sz, 1e-6) << "frame " << t;
+  }
+  // And the result is the tracking's, not a fit held short: within 10 % of the exact volume at every frame.
+  std::vector<double> exact(N);
+  for (unsigned int t = 0; t < N; ++t)
+  {
+    exact[t] = phantom->GetCavityVolume(sequence->GetFramePhase(t));
+    EXPECT_NEAR(analyzer->GetCavityVolumes()[t] / exact[t], 1.0, 0.1) << "frame " << t;
+  }
+  std::cout << "sub-stepped frames " << sub.size() << ", EF " << 100 * analyzer->GetSummary().Closed.EjectionFraction
+            << " % (exact " << 100 * itk::VentricularFunction::SummarizeVolumeCurve(exact).EjectionFraction << ")"
+            << std::endl;
+}
 
 TEST(CardiacMotionAnalyzer, GivesTheSameResultWhateverTheOrderOfTheGrid)
 {

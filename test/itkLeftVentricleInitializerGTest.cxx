@@ -50,6 +50,9 @@ struct Case
   // the slices are oblique to the heart by the tilt and the preset's 8.5 degrees of planning error combined (25
   // degrees for the case below; the test prints it).
   bool Misplanned = false;
+  // mm, the worst distance of a frame's base plane from the exact base on the axis: what each case reaches (the
+  // misplanned ones' base crosses several slices, which a plane parallel to them does not follow).
+  double BasePlane = 1.0;
 };
 
 // The phantom's sequence as the tests' scanner gives it (dbm_registration::AsScanned).
@@ -179,6 +182,19 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
             << sequence->GetSpacing()[2] << " mm)" << std::endl;
   EXPECT_LE(std::abs(tipToPlane), sequence->GetSpacing()[2]);
   EXPECT_LT((fromCentre - initializer->GetLongAxis() * (fromCentre * initializer->GetLongAxis())).GetNorm(), 1e-9);
+  // Each frame's base plane against the exact base where the phantom's axis meets it, along the plane's normal (the
+  // slices' normal): the plane moves into the slice beyond by its partial volume (of the blood pool in bright
+  // blood, of the myocardium in dark blood).
+  double worstBase = 0.0;
+  for (unsigned int t = 0; t < source->GetNumberOfFrames(); ++t)
+  {
+    const auto onAxis = phantom->GetCenter() + phantom->GetLongAxis() * phantom->GetBaseHeight();
+    const auto exactBase = onAxis + phantom->GetDisplacement(onAxis, source->GetFramePhase(t));
+    worstBase = std::max(
+      worstBase, std::abs((initializer->GetBasePlanePoints()[t] - exactBase) * initializer->GetBasePlaneNormal()));
+  }
+  std::cout << c.Name << ": worst base plane error " << worstBase << " mm" << std::endl;
+  EXPECT_LT(worstBase, c.BasePlane);
   // The generic model set up from the measurements holds the measured cavity, aligned to it.
   auto model = itk::LeftVentricleModelSource::New();
   initializer->ConfigureModelSource(model);
@@ -209,19 +225,27 @@ INSTANTIATE_TEST_SUITE_P(
           0,
           19.3,
           1,
-          true },
+          true,
+          7.5 },
+    // Dark blood: the planes read the myocardium's partial volume (the blood's has no contrast with what lies
+    // beyond the base); before, they were whole slices, 7.8 mm off here.
     Case{ "black blood",
           SourceType::GridPresetType::BlackBlood256x256x9,
           InitializerType::ModalityType::BlackBloodMR,
           0,
           0,
-          1 },
+          1,
+          false,
+          1.5 },
+    // Its ES plane is a slice low (9.6 mm): the basal slice's cavity is under a quarter of its ED area there.
     Case{ "black blood shifted tilted large",
           SourceType::GridPresetType::BlackBlood256x256x9,
           InitializerType::ModalityType::BlackBloodMR,
           -12,
           8,
-          1.05 },
+          1.05,
+          false,
+          10.0 },
     // 14 degrees oblique: the basal slice's ring opens into the background above the base, at every frame.
     Case{ "black blood shifted tilted large misplanned",
           SourceType::GridPresetType::BlackBlood256x256x9,
@@ -229,9 +253,19 @@ INSTANTIATE_TEST_SUITE_P(
           -12,
           8,
           1.05,
-          true },
-    Case{ "SPECT", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 0, 0, 1 },
-    Case{ "SPECT shifted", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 10, 5, 0.9 }),
+          true,
+          13.0 },
+    // SPECT's 4.5 mm pixels mix the moving wall with blood: few pixels, if any, are myocardium at every phase, and
+    // the planes stay at or near whole slices.
+    Case{ "SPECT", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 0, 0, 1, false, 5.0 },
+    Case{ "SPECT shifted",
+          SourceType::GridPresetType::SPECT64,
+          InitializerType::ModalityType::SPECT,
+          10,
+          5,
+          0.9,
+          false,
+          4.0 }),
   [](const ::testing::TestParamInfo<Case> & testCase) {
     std::string name = testCase.param.Name;
     for (auto & ch : name)

@@ -174,7 +174,10 @@ public:
   /** Median intensities of the blood pool and of the myocardium at end-diastole. */
   itkGetConstMacro(BloodIntensity, double);
   itkGetConstMacro(MyocardiumIntensity, double);
-  /** Per frame, a point of the base plane; the plane's unit normal, pointing from apex to base. */
+  /** Per frame, a point of the base plane; the plane's unit normal, pointing from apex to base. The plane is the
+   * basal edge of the most basal slice with cavity, moved into the slice beyond by its partial volume: the blood
+   * pool's in bright blood, the myocardium's in dark blood (where what lies beyond the base is as dark as the
+   * blood); whole slices when that cannot be read (SPECT's coarse pixels). */
   const std::vector<PointType> &
   GetBasePlanePoints() const
   {

@@ -150,6 +150,22 @@ Erode(const SliceMask & mask, double radius, double sx, double sy)
   return r;
 }
 
+// Mean of the values under a mask (0 for an empty mask).
+inline double
+MaskedMean(const std::vector<double> & values, const SliceMask & mask)
+{
+  double sum = 0, n = 0;
+  for (size_t i = 0; i < values.size(); ++i)
+  {
+    if (mask.M[i])
+    {
+      sum += values[i];
+      n += 1;
+    }
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
 /** Opening by the 3x3 square: removes one-pixel bridges and specks. */
 inline SliceMask
 Open(const SliceMask & mask)
@@ -676,6 +692,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   // bright myocardium there surrounds them at every level the base ever reaches.
   std::vector<double> mean(sliceSize * S, 0.0), re(sliceSize * S, 0.0), im(sliceSize * S, 0.0);
   std::vector<double> maximum(sliceSize * S, -std::numeric_limits<double>::max());
+  std::vector<double> minimum(sliceSize * S, std::numeric_limits<double>::max());
   // Each image's range (slice k of frame t at k * T + t): a blank image is a missing one, not a heart.
   std::vector<double> imageLow(static_cast<size_t>(S) * T, std::numeric_limits<double>::max());
   std::vector<double> imageHigh(static_cast<size_t>(S) * T, -std::numeric_limits<double>::max());
@@ -693,6 +710,7 @@ LeftVentricleInitializer<TSequence>::Compute()
       }
       mean[i] += v / T;
       maximum[i] = std::max(maximum[i], v);
+      minimum[i] = std::min(minimum[i], v);
       const size_t image = (i / sliceSize) * T + t;
       imageLow[image] = std::min(imageLow[image], v);
       imageHigh[image] = std::max(imageHigh[image], v);
@@ -1038,16 +1056,7 @@ LeftVentricleInitializer<TSequence>::Compute()
     for (unsigned int k = 0; k < S; ++k)
     {
       const auto values = crop(frameValues(frame, k), 0, false);
-      double     sum = 0, n = 0;
-      for (size_t i = 0; i < values.size(); ++i)
-      {
-        if (core[k].M[i])
-        {
-          sum += values[i];
-          n += 1;
-        }
-      }
-      coreIntensity[k][t] = n > 0 ? sum / n : 0.0;
+      coreIntensity[k][t] = MaskedMean(values, core[k]);
       if (!inRun[k])
       {
         continue;
@@ -1484,8 +1493,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   // Base planes per frame: the basal edge of the most basal slice holding cavity, moved by the partial volume of
   // the slice beyond when that slice follows the ventricle's phase (a base within a slice; atria fill out of
   // phase and do not count).
-  m_BasePlanePoints.assign(T, PointType());
-  const Shape mid = Measure(cavity[centreSlice], sx, sy);
+  std::vector<int> basalAt(T); // per frame, the most basal slice holding cavity
   for (unsigned int t = 0; t < T; ++t)
   {
     int kb = static_cast<int>(m_BasalSlice);
@@ -1493,27 +1501,76 @@ LeftVentricleInitializer<TSequence>::Compute()
     {
       kb -= toBase;
     }
+    basalAt[t] = kb;
+  }
+  // On dark-blood images what lies beyond the base is about as dark as the blood, so the core's partial volume
+  // does not show the base; the bright myocardium, which ends there with the cavity, does. Its level is read on a
+  // band of wall taken from a slice that the base never reaches (next to the lowest basal slice): there, the wall
+  // that is myocardium at every phase (brighter than the slice's blood threshold in every frame) within half a
+  // wall of the end-diastolic cavity. The same band on the slices towards the base reads their partial volume
+  // without choosing, in them, the pixels that the base leaves last.
+  std::vector<std::vector<double>> level = coreIntensity;
+  double                           insideLevel = m_BloodIntensity;
+  SliceMask                        band; // none on bright blood
+  if (!bright)
+  {
+    int lowest = basalAt[0];
+    for (const int kb : basalAt)
+    {
+      lowest = (kb - lowest) * toBase < 0 ? kb : lowest;
+    }
+    const int    j = lowest != static_cast<int>(m_ApicalSlice) ? lowest - toBase : lowest;
+    const double largest = *std::max_element(area[j].begin(), area[j].end());
+    // The region is the cavity at its smallest (temporal maximum): grown to end-diastole's, then into the wall.
+    const double grow =
+      std::max(0.0, std::sqrt(largest / Pi) - std::sqrt(static_cast<double>(region[j].Count()) * sx * sy / Pi));
+    const auto always = crop(minimum, static_cast<unsigned int>(j), true);
+    band = Dilate(region[j], grow + 0.5 * m_WallThickness, sx, sy);
+    for (size_t i = 0; i < always.size(); ++i)
+    {
+      band.M[i] = band.M[i] && always[i] > threshold[j];
+    }
+  }
+  // Where no pixel is myocardium at every phase (SPECT's 4.5 mm pixels mix the moving wall with blood), the core's
+  // level is kept.
+  if (band.Count() > 0)
+  {
+    for (unsigned int t = 0; t < T; ++t)
+    {
+      const auto frame = SequenceFrameExtractor<SequenceType>::Extract(m_Sequence, t);
+      for (unsigned int k = 0; k < S; ++k)
+      {
+        level[k][t] = MaskedMean(crop(frameValues(frame, k), 0, false), band);
+      }
+    }
+    insideLevel = m_MyocardiumIntensity;
+  }
+  m_BasePlanePoints.assign(T, PointType());
+  const Shape mid = Measure(cavity[centreSlice], sx, sy);
+  for (unsigned int t = 0; t < T; ++t)
+  {
+    const int  kb = basalAt[t];
     double     position = kb + 0.5 * toBase; // slice-index coordinate of the plane
     const int  beyond = kb + toBase;
     const int  inner = kb - toBase;
     const bool inside = beyond >= 0 && beyond < static_cast<int>(S);
-    // In phase with the ventricle: more blood there when the ventricle is fuller (for dark blood the intensity
-    // then falls).
-    const double blood = inner >= 0 && inner < static_cast<int>(S) ? coreIntensity[inner][ed] : m_BloodIntensity;
-    const double phase = inside ? Correlation(coreIntensity[beyond], m_BloodVolumeCurve) *
-                                    (blood >= coreIntensity[beyond][m_EndSystolicFrame] ? 1.0 : -1.0)
+    // In phase with the ventricle: more of it there when it is fuller (the level moves towards the inner
+    // slice's).
+    const double innerAtEd = inner >= 0 && inner < static_cast<int>(S) ? level[inner][ed] : insideLevel;
+    const double phase = inside ? Correlation(level[beyond], m_BloodVolumeCurve) *
+                                    (innerAtEd >= level[beyond][m_EndSystolicFrame] ? 1.0 : -1.0)
                                 : 0.0;
     if (inside && phase > 0.3)
     {
       // Level of what lies beyond the base: the value of the slice beyond (or the one after) that is farthest
-      // from the blood's, over the cycle (when the base has left that slice).
-      const double full = inner >= 0 && inner < static_cast<int>(S) ? coreIntensity[inner][t] : m_BloodIntensity;
+      // from the inner slice's, over the cycle (when the base has left that slice).
+      const double full = inner >= 0 && inner < static_cast<int>(S) ? level[inner][t] : insideLevel;
       double       outside = full;
       for (const int k : { beyond, beyond + toBase })
       {
         if (k >= 0 && k < static_cast<int>(S))
         {
-          for (const double v : coreIntensity[k])
+          for (const double v : level[k])
           {
             if (std::abs(v - full) > std::abs(outside - full))
             {
@@ -1525,9 +1582,7 @@ LeftVentricleInitializer<TSequence>::Compute()
       const double contrast = full - outside;
       if (std::abs(contrast) > 0.3 * std::abs(m_BloodIntensity - m_MyocardiumIntensity))
       {
-        const auto fraction = [&](int k) {
-          return std::min(1.0, std::max(0.0, (coreIntensity[k][t] - outside) / contrast));
-        };
+        const auto fraction = [&](int k) { return std::min(1.0, std::max(0.0, (level[k][t] - outside) / contrast)); };
         position = kb - 0.5 * toBase + toBase * (fraction(kb) + fraction(beyond));
       }
     }
