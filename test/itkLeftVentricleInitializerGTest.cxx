@@ -228,7 +228,7 @@ INSTANTIATE_TEST_SUITE_P(
           true,
           7.5 },
     // Dark blood: the planes read the myocardium's partial volume (the blood's has no contrast with what lies
-    // beyond the base); before, they were whole slices, 7.8 mm off here.
+    // beyond the base); before, they were whole slices, 7.8 mm off here (9.6 and 12.1 in the next two cases).
     Case{ "black blood",
           SourceType::GridPresetType::BlackBlood256x256x9,
           InitializerType::ModalityType::BlackBloodMR,
@@ -237,7 +237,6 @@ INSTANTIATE_TEST_SUITE_P(
           1,
           false,
           1.5 },
-    // Its ES plane is a slice low (9.6 mm): the basal slice's cavity is under a quarter of its ED area there.
     Case{ "black blood shifted tilted large",
           SourceType::GridPresetType::BlackBlood256x256x9,
           InitializerType::ModalityType::BlackBloodMR,
@@ -245,7 +244,7 @@ INSTANTIATE_TEST_SUITE_P(
           8,
           1.05,
           false,
-          10.0 },
+          2.5 },
     // 14 degrees oblique: the basal slice's ring opens into the background above the base, at every frame.
     Case{ "black blood shifted tilted large misplanned",
           SourceType::GridPresetType::BlackBlood256x256x9,
@@ -254,7 +253,7 @@ INSTANTIATE_TEST_SUITE_P(
           8,
           1.05,
           true,
-          13.0 },
+          5.0 },
     // SPECT's 4.5 mm pixels mix the moving wall with blood: few pixels, if any, are myocardium at every phase, and
     // the planes stay at or near whole slices.
     Case{ "SPECT", SourceType::GridPresetType::SPECT64, InitializerType::ModalityType::SPECT, 0, 0, 1, false, 5.0 },
@@ -265,7 +264,7 @@ INSTANTIATE_TEST_SUITE_P(
           5,
           0.9,
           false,
-          4.0 }),
+          2.0 }),
   [](const ::testing::TestParamInfo<Case> & testCase) {
     std::string name = testCase.param.Name;
     for (auto & ch : name)

@@ -1554,13 +1554,14 @@ LeftVentricleInitializer<TSequence>::Compute()
     const int  beyond = kb + toBase;
     const int  inner = kb - toBase;
     const bool inside = beyond >= 0 && beyond < static_cast<int>(S);
-    // In phase with the ventricle: more of it there when it is fuller (the level moves towards the inner
-    // slice's).
-    const double innerAtEd = inner >= 0 && inner < static_cast<int>(S) ? level[inner][ed] : insideLevel;
-    const double phase = inside ? Correlation(level[beyond], m_BloodVolumeCurve) *
-                                    (innerAtEd >= level[beyond][m_EndSystolicFrame] ? 1.0 : -1.0)
-                                : 0.0;
-    if (inside && phase > 0.3)
+    // In phase with the ventricle: more blood there when the ventricle is fuller (atria fill out of phase). The
+    // myocardium's band is not asked: its slices towards the base hold some of the wider end-diastolic cavity, so
+    // its level there need not follow the volume, and an atrium's thin wall adds little.
+    const double blood = inner >= 0 && inner < static_cast<int>(S) ? level[inner][ed] : insideLevel;
+    const bool   inPhase = inside && (band.Count() > 0 || Correlation(level[beyond], m_BloodVolumeCurve) *
+                                                            (blood >= level[beyond][m_EndSystolicFrame] ? 1.0 : -1.0) >
+                                                          0.3);
+    if (inPhase)
     {
       // Level of what lies beyond the base: the value of the slice beyond (or the one after) that is farthest
       // from the inner slice's, over the cycle (when the base has left that slice).
