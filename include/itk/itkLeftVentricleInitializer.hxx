@@ -1520,10 +1520,10 @@ LeftVentricleInitializer<TSequence>::Compute()
       lowest = (kb - lowest) * toBase < 0 ? kb : lowest;
     }
     const int    j = lowest != static_cast<int>(m_ApicalSlice) ? lowest - toBase : lowest;
-    const double largest = *std::max_element(area[j].begin(), area[j].end());
+    const double widest = *std::max_element(area[j].begin(), area[j].end());
     // The region is the cavity at its smallest (temporal maximum): grown to end-diastole's, then into the wall.
     const double grow =
-      std::max(0.0, std::sqrt(largest / Pi) - std::sqrt(static_cast<double>(region[j].Count()) * sx * sy / Pi));
+      std::max(0.0, std::sqrt(widest / Pi) - std::sqrt(static_cast<double>(region[j].Count()) * sx * sy / Pi));
     const auto always = crop(minimum, static_cast<unsigned int>(j), true);
     band = Dilate(region[j], grow + 0.5 * m_WallThickness, sx, sy);
     for (size_t i = 0; i < always.size(); ++i)
