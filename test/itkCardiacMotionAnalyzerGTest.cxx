@@ -42,6 +42,16 @@ AnalyzerModality(dbm_registration::Modality m)
                                                        : AnalyzerType::ModalityType::SPECT;
 }
 
+// The phantom's exact cavity volume at each frame of its sequence.
+std::vector<double>
+ExactCavityVolumes(dbm_tracking::SequenceSourceType * sequence)
+{
+  std::vector<double> exact(sequence->GetNumberOfFrames());
+  for (unsigned int t = 0; t < exact.size(); ++t)
+    exact[t] = sequence->GetModifiablePhantom()->GetCavityVolume(sequence->GetFramePhase(t));
+  return exact;
+}
+
 // Per AHA segment at the frame, the exact Err, Ecc, Ell: the phantom's Green-Lagrange strain (relative to phase 0
 // = the start frame) at the barycentre of each tetrahedron of the start-frame fit, in the local frame of the fit's
 // long axis, volume-weighted like the filter's means.
@@ -197,9 +207,7 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
   analyzer->Compute();
   const unsigned int N = analyzer->GetNumberOfFrames();
   ASSERT_EQ(N, sequence->GetNumberOfFrames());
-  std::vector<double> exact(N);
-  for (unsigned int t = 0; t < N; ++t)
-    exact[t] = phantom->GetCavityVolume(sequence->GetFramePhase(t));
+  const auto   exact = ExactCavityVolumes(sequence);
   const auto   truth = itk::VentricularFunction::SummarizeVolumeCurve(exact);
   const auto & s = analyzer->GetSummary();
   const double spacing = std::min(sequence->GetSpacing()[0], sequence->GetSpacing()[1]);
@@ -380,8 +388,7 @@ TEST(TemporalMeshTracker, BringsABaseThatJumpsASliceToItsPlaneInSubSteps)
 #endif
   auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BlackBlood);
   sequence->UpdateOutputInformation();
-  const itk::CardiacPhantom * phantom = sequence->GetModifiablePhantom();
-  auto                        analyzer = AnalyzerType::New();
+  auto analyzer = AnalyzerType::New();
   analyzer->SetSequence(sequence->GetOutput());
   analyzer->SetModality(AnalyzerType::ModalityType::BlackBloodMR);
   analyzer->Initialize();
@@ -412,12 +419,9 @@ TEST(TemporalMeshTracker, BringsABaseThatJumpsASliceToItsPlaneInSubSteps)
     EXPECT_NEAR(jump, sz, 1e-6) << "frame " << t;
   }
   // And the result is the tracking's, not a fit held short: within 10 % of the exact volume at every frame.
-  std::vector<double> exact(N);
+  const auto exact = ExactCavityVolumes(sequence);
   for (unsigned int t = 0; t < N; ++t)
-  {
-    exact[t] = phantom->GetCavityVolume(sequence->GetFramePhase(t));
     EXPECT_NEAR(analyzer->GetCavityVolumes()[t] / exact[t], 1.0, 0.1) << "frame " << t;
-  }
   std::cout << "sub-stepped frames " << sub.size() << ", EF " << 100 * analyzer->GetSummary().Closed.EjectionFraction
             << " % (exact " << 100 * itk::VentricularFunction::SummarizeVolumeCurve(exact).EjectionFraction << ")"
             << std::endl;
@@ -483,10 +487,7 @@ TEST(CardiacMotionAnalyzer, GivesBackOtherEjectionFractionsAndHeartRates)
     auto analyzer = AnalyzerType::New();
     analyzer->SetSequence(sequence->GetOutput());
     analyzer->Compute();
-    std::vector<double> exact;
-    for (unsigned int t = 0; t < sequence->GetNumberOfFrames(); ++t)
-      exact.push_back(sequence->GetModifiablePhantom()->GetCavityVolume(sequence->GetFramePhase(t)));
-    const double truth = itk::VentricularFunction::SummarizeVolumeCurve(exact).EjectionFraction;
+    const double truth = itk::VentricularFunction::SummarizeVolumeCurve(ExactCavityVolumes(sequence)).EjectionFraction;
     std::cout << "phantom EF " << c[0] << ", " << c[1] << " ms: EF "
               << 100 * analyzer->GetSummary().Closed.EjectionFraction << " % (exact at the frames " << 100 * truth
               << ")" << std::endl;

@@ -1491,8 +1491,7 @@ LeftVentricleInitializer<TSequence>::Compute()
   }
 
   // Base planes per frame: the basal edge of the most basal slice holding cavity, moved by the partial volume of
-  // the slice beyond when that slice follows the ventricle's phase (a base within a slice; atria fill out of
-  // phase and do not count).
+  // the slice beyond (a base within a slice).
   std::vector<int> basalAt(T); // per frame, the most basal slice holding cavity
   for (unsigned int t = 0; t < T; ++t)
   {
@@ -1510,15 +1509,11 @@ LeftVentricleInitializer<TSequence>::Compute()
   // wall of the end-diastolic cavity. The same band on the slices towards the base reads their partial volume
   // without choosing, in them, the pixels that the base leaves last.
   std::vector<std::vector<double>> level = coreIntensity;
-  double                           insideLevel = m_BloodIntensity;
   SliceMask                        band; // none on bright blood
   if (!bright)
   {
-    int lowest = basalAt[0];
-    for (const int kb : basalAt)
-    {
-      lowest = (kb - lowest) * toBase < 0 ? kb : lowest;
-    }
+    const int    lowest = toBase > 0 ? *std::min_element(basalAt.begin(), basalAt.end())
+                                     : *std::max_element(basalAt.begin(), basalAt.end());
     const int    j = lowest != static_cast<int>(m_ApicalSlice) ? lowest - toBase : lowest;
     const double widest = *std::max_element(area[j].begin(), area[j].end());
     // The region is the cavity at its smallest (temporal maximum): grown to end-diastole's, then into the wall.
@@ -1533,7 +1528,9 @@ LeftVentricleInitializer<TSequence>::Compute()
   }
   // Where no pixel is myocardium at every phase (SPECT's 4.5 mm pixels mix the moving wall with blood), the core's
   // level is kept.
-  if (band.Count() > 0)
+  const bool   fromWall = band.Count() > 0;
+  const double insideLevel = fromWall ? m_MyocardiumIntensity : m_BloodIntensity; // of a slice past the stack's end
+  if (fromWall)
   {
     for (unsigned int t = 0; t < T; ++t)
     {
@@ -1543,7 +1540,6 @@ LeftVentricleInitializer<TSequence>::Compute()
         level[k][t] = MaskedMean(crop(frameValues(frame, k), 0, false), band);
       }
     }
-    insideLevel = m_MyocardiumIntensity;
   }
   m_BasePlanePoints.assign(T, PointType());
   const Shape mid = Measure(cavity[centreSlice], sx, sy);
@@ -1558,9 +1554,9 @@ LeftVentricleInitializer<TSequence>::Compute()
     // myocardium's band is not asked: its slices towards the base hold some of the wider end-diastolic cavity, so
     // its level there need not follow the volume, and an atrium's thin wall adds little.
     const double blood = inner >= 0 && inner < static_cast<int>(S) ? level[inner][ed] : insideLevel;
-    const bool   inPhase = inside && (band.Count() > 0 || Correlation(level[beyond], m_BloodVolumeCurve) *
-                                                            (blood >= level[beyond][m_EndSystolicFrame] ? 1.0 : -1.0) >
-                                                          0.3);
+    const bool   inPhase = inside && (fromWall || Correlation(level[beyond], m_BloodVolumeCurve) *
+                                                    (blood >= level[beyond][m_EndSystolicFrame] ? 1.0 : -1.0) >
+                                                  0.3);
     if (inPhase)
     {
       // Level of what lies beyond the base: the value of the slice beyond (or the one after) that is farthest
