@@ -293,43 +293,47 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 }
 
 // Only bright-blood MR (the cine MR of the users) meets issue 15's targets today. Black-blood MR with 10 mm
-// slices and 5 frames is here with what it reaches: EF 2.8 points low (ED within 1 %, ES 7 % large: the apical
-// cap does not contract), volumes within 6.8 %, 2.04 mm, 4 fits at their cap. Its base planes, read from the
+// slices and 5 frames is here with what it reaches: EF 2.3 points low (ED within 1.3 %, ES 6.4 % large: the
+// apical cap does not contract), volumes within 6.4 %, 2.05 mm, 3 fits at their cap. Its base planes, read from the
 // myocardium's partial volume, are within 1.3 mm of the exact base, so none jumps a slice (the sub-steps are
-// tested below, with planes snapped to the slices). Its cycle closure is 8.7 mm: the forward pass's fit of the
+// tested below, with planes snapped to the slices). Its cycle closure is 8.75 mm: the forward pass's fit of the
 // last frame, whose cavity grows by 42 % in one frame, turns the model by 7-8 mm round its axis and ends 17 %
-// small (the blended result, 4/5 from the backward pass there, is within the volume bound). Not in the list (see the
-// README's limitations): SPECT with 20 % shading (EF within 0.4 point, but volumes 2-9 % large, myocardium 21-38 %
-// small, most fits at their cap).
+// small (the blended result, 4/5 from the backward pass there, is within the volume bound). SPECT (8 frames, 4.5 mm
+// voxels, 20 % shading): EF within 0.3 point and 0.46 mm (a tenth of a voxel), but the volumes 1.8-8.5 % small
+// (a wall a tenth of a voxel too far in over the whole endocardium), the closure 5.5 mm, 3 fits at their cap. Before
+// the initialiser stopped dividing dark blood by its in-plane shading, the ED fit was 16 % large and its
+// myocardium 39 % small.
 // Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.076 (segment 6), Ecc 0.059, Ell 0.075 (the apical
-// cap, segment 17, whose material slides along walls that barely move), on black-blood 0.20, 0.13, 0.20: bounds
-// just above. The bFFE Err bound holds for this noise draw: over 8 draws the worst Err is 0.065-0.138, Ecc and Ell
-// stay within theirs (doc/CardiacMotionAnalysis-measurements.md). Most of the systematic part is sliding along
-// the walls that the image does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below). Fits at
-// their cap: bFFE none, black-blood 4.
+// cap, segment 17, whose material slides along walls that barely move), on black-blood 0.17, 0.12, 0.21: bounds
+// just above; on SPECT 0.15, 0.10, 0.08. The bFFE Err bound holds for this noise draw: over 8 draws the worst Err is
+// 0.065-0.138, Ecc and Ell stay within theirs (doc/CardiacMotionAnalysis-measurements.md). Most of the systematic part
+// is sliding along the walls that the image does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below).
+// Fits at their cap: bFFE none, black-blood 3, SPECT 3.
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
   // Per case: EF, volume, distance, strain (Err, Ecc, Ell), myocardium, closure, sub-steps, fits at cap, section.
-  ::testing::Values(PhantomCase{ dbm_registration::Modality::BrightBlood,
-                                 1.0,
-                                 0.02,
-                                 0.5,
-                                 { 0.09, 0.075, 0.10 },
-                                 0.05,
-                                 2.0,
-                                 false,
-                                 0,
-                                 0.05 },
-                    PhantomCase{ dbm_registration::Modality::BlackBlood,
-                                 3.5,
-                                 0.08,
-                                 1.75,
-                                 { 0.25, 0.14, 0.22 },
-                                 0.09,
-                                 8.0,
-                                 false,
-                                 4,
-                                 0.07 }),
+  ::testing::Values(
+    PhantomCase{ dbm_registration::Modality::BrightBlood,
+                 1.0,
+                 0.02,
+                 0.5,
+                 { 0.09, 0.075, 0.10 },
+                 0.05,
+                 2.0,
+                 false,
+                 0,
+                 0.05 },
+    PhantomCase{ dbm_registration::Modality::BlackBlood,
+                 3.0,
+                 0.07,
+                 1.75,
+                 { 0.20, 0.14, 0.22 },
+                 0.09,
+                 8.0,
+                 false,
+                 3,
+                 0.07 },
+    PhantomCase{ dbm_registration::Modality::SPECT, 1.0, 0.09, 0.15, { 0.17, 0.11, 0.09 }, 0.07, 1.5, false, 3, 0.08 }),
   ::testing::PrintToStringParamName());
 
 namespace

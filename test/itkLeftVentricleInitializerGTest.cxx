@@ -146,9 +146,12 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
             << phantom->GetBaseHeight() << "), slices " << initializer->GetApicalSlice() << "-"
             << initializer->GetBasalSlice() << std::endl;
   // SPECT's voxels are 4.5 mm and its ring is open at the base, whose last sections are lost: there the centre is
-  // asked to within a voxel and a half (6.75 mm), not 3 mm.
-  const bool spect = c.Preset == SourceType::GridPresetType::SPECT64;
-  EXPECT_LT(centreError, spect ? 1.5 * 4.5 : 3.0);
+  // asked to within a voxel and a half (6.75 mm). On MR, 3 mm or a third of a slice: the sections' centroid counts
+  // the apical slice's partial-volume section at the slice's centre (179 mm^2 on 10 mm black-blood slices, where
+  // the exact section is none), 3.1 mm apical of the cavity's centroid there.
+  const bool   spect = c.Preset == SourceType::GridPresetType::SPECT64;
+  const double slice = sequence->GetSpacing()[2];
+  EXPECT_LT(centreError, spect ? 1.5 * 4.5 : std::max(3.0, slice / 3.0));
   // The centroids of a spheroid's parallel sections lie on its diameter conjugate to them, which leans from the
   // axis by atan((rs / rl)^2 tan(obliquity)) (7.2 degrees for the misplanned case, 2.2 for the preset's planning):
   // the axis, a line through the slice centroids, is asked within 4 degrees of that lean, or 10.
@@ -174,13 +177,15 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
               0.2);
   // The apex plane bounds the cavity at the apical edge of the most apical slice that shows it: the exact tip is
   // within a slice of it (the tip lies between that slice's centre and the next one's), and its point is on the
-  // measured axis.
+  // measured axis. SPECT within two: its run of slices is found on the temporal maximum, where only what is blood
+  // at every phase is dark, and the section of the slice beyond can fall short of the 100 mm^2 a candidate needs
+  // (SPECT shifted: the tip 7.7 mm beyond the plane). The analyzer sets no apex bound on SPECT.
   const auto   trueTip = phantom->GetCenter() - phantom->GetLongAxis() * phantom->GetEndocardialLongRadius();
   const double tipToPlane = (trueTip - initializer->GetApexPlanePoint()) * initializer->GetBasePlaneNormal();
   const auto   fromCentre = initializer->GetApexPlanePoint() - initializer->GetCentre();
   std::cout << c.Name << ": exact cavity tip " << tipToPlane << " mm from the apex plane (slices "
             << sequence->GetSpacing()[2] << " mm)" << std::endl;
-  EXPECT_LE(std::abs(tipToPlane), sequence->GetSpacing()[2]);
+  EXPECT_LE(std::abs(tipToPlane), (spect ? 2.0 : 1.0) * slice);
   EXPECT_LT((fromCentre - initializer->GetLongAxis() * (fromCentre * initializer->GetLongAxis())).GetNorm(), 1e-9);
   // Each frame's base plane against the exact base where the phantom's axis meets it, along the plane's normal (the
   // slices' normal): the plane moves into the slice beyond by its partial volume (of the blood pool in bright

@@ -1177,8 +1177,12 @@ LeftVentricleInitializer<TSequence>::Compute()
       }
       // A first outline at the slice's Otsu level gives the levels of this frame: blood in its core, myocardium
       // in a ring 2-5 mm outside it; then the outline at the half-way level.
-      // Coil shading: the level follows the blood pool's own intensity trend across the slice (a plane fitted to
-      // its core, relative to its median), since blood is homogeneous. Flat until the first outline is known.
+      // Coil shading: in bright blood the level follows the blood pool's own intensity trend across the slice (a
+      // plane fitted to its core, relative to its median), since blood is homogeneous. Flat until the first outline
+      // is known, and flat in dark blood: its blood lies near the noise floor (an SNR of 1.5-2 on the SPECT and
+      // black-blood phantoms), where the plane is noise, and dividing by it opened the myocardial ring of half the
+      // SPECT phantom's slices at the half-way level. A plane fitted to the myocardial ring instead follows the
+      // wall's thickness more than the coil (SPECT phantom tracked: EF 58.8 %, exact 54.8).
       std::vector<double> gain(values.size(), 1.0);
       const auto          outline = [&](double level) {
         std::vector<double> shaded(values.size());
@@ -1215,6 +1219,7 @@ LeftVentricleInitializer<TSequence>::Compute()
       const double blood = Median(coreValues), myocardium = Mode(ringValues);
       sliceLevel[k] = bright ? blood : myocardium;
       sliceWeight[k] = static_cast<double>(bright ? coreValues.size() : ringValues.size());
+      if (bright)
       {
         Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
         Eigen::Vector3d right = Eigen::Vector3d::Zero();
