@@ -87,7 +87,8 @@ Usage(const char * name)
     << "                     (CardiacMotionAnalyzer::NormalizeSliceIntensities; on by default)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
     << "Phantom options (with --phantom): --ef F (default 0.55), --frames N, --noise none|gaussian|rician\n"
-    << "  (default rician), --snr S (default 20), --seed N\n";
+    << "  (default: rician for the MR presets, which are magnitude images; gaussian for spect, counts),\n"
+    << "  --snr S (default 20), --seed N\n";
 }
 
 std::string
@@ -123,7 +124,7 @@ Plot(const std::string & directory)
 int
 main(int argc, char * argv[])
 {
-  std::string input, outputDirectory, series, phantomPreset, noise = "rician";
+  std::string input, outputDirectory, series, phantomPreset, noise;
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0, neighbourhood = 0.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
@@ -230,6 +231,8 @@ main(int argc, char * argv[])
       if (frames > 0)
         phantom->SetNumberOfFrames(frames);
       phantom->GetModifiablePhantom()->SetEjectionFraction(ef);
+      if (noise.empty())
+        noise = phantomPreset == "spect" ? "gaussian" : "rician";
       if (noise == "none")
         phantom->SetNoise(PhantomType::NoiseType::None);
       else if (noise == "gaussian")

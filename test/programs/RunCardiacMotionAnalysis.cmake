@@ -1,5 +1,32 @@
 # Runs CardiacMotionAnalysis on the built-in phantom, as README command 1 does, and checks what it wrote: every
-# file other tools read, and the EF within 1 point of the phantom's exact EF at its frames (issue 15).
+# file other tools read, and the EF within 1 point of the phantom's exact EF at its frames (issue 15); then the
+# SPECT phantom's EF likewise.
+
+# |EF - exact| < 1 point for the summary.json in DIR, without floating point in CMake: compared in hundredths.
+function(check_ejection_fraction dir)
+  file(READ "${dir}/summary.json" summary)
+  string(JSON ef GET "${summary}" EF_percent)
+  string(JSON exact GET "${summary}" phantom_exact EF_percent)
+  string(JSON input GET "${summary}" input)
+  foreach(v ef exact)
+    string(REGEX MATCH "^-?[0-9]+" whole "${${v}}")
+    string(REGEX MATCH "\\.([0-9][0-9]?)" fraction "${${v}}")
+    set(digits "${CMAKE_MATCH_1}")
+    string(LENGTH "${digits}" len)
+    if(len EQUAL 0)
+      set(digits "00")
+    elseif(len EQUAL 1)
+      set(digits "${digits}0")
+    endif()
+    math(EXPR ${v}_hundredths "${whole} * 100 + 1${digits} - 100")
+  endforeach()
+  math(EXPR difference "${ef_hundredths} - ${exact_hundredths}")
+  if(difference LESS -100 OR difference GREATER 100)
+    message(FATAL_ERROR "${input}: EF ${ef} % against the phantom's exact ${exact} %: more than 1 point apart")
+  endif()
+  message(STATUS "CardiacMotionAnalysis on ${input}: EF ${ef} % (exact ${exact} %)")
+endfunction()
+
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(COMMAND "${PROGRAM}" --phantom bffe --output-dir "${WORK_DIR}" RESULT_VARIABLE rv
                 ERROR_VARIABLE progress)
@@ -13,8 +40,6 @@ foreach(f summary.json volumes.csv slices.csv strain_aha.csv models.pvd models_0
   endif()
 endforeach()
 file(READ "${WORK_DIR}/summary.json" summary)
-string(JSON ef GET "${summary}" EF_percent)
-string(JSON exact GET "${summary}" phantom_exact EF_percent)
 string(JSON frames GET "${summary}" frames)
 string(JSON discEf GET "${summary}" disc_summation EF_percent) # fails when the key is missing
 # The minimum wall is the phantom's in-plane pixel, measured, not a constant.
@@ -43,21 +68,13 @@ list(LENGTH sections n)
 if(NOT n EQUAL lines)
   message(FATAL_ERROR "slices.csv has ${n} lines, expected ${lines} (${frames} frames, ${slices} slices)")
 endif()
-# |ef - exact| < 1 without floating point in CMake: compare in hundredths.
-foreach(v ef exact)
-  string(REGEX MATCH "^-?[0-9]+" whole "${${v}}")
-  string(REGEX MATCH "\\.([0-9][0-9]?)" fraction "${${v}}")
-  set(digits "${CMAKE_MATCH_1}")
-  string(LENGTH "${digits}" len)
-  if(len EQUAL 0)
-    set(digits "00")
-  elseif(len EQUAL 1)
-    set(digits "${digits}0")
-  endif()
-  math(EXPR ${v}_hundredths "${whole} * 100 + 1${digits} - 100")
-endforeach()
-math(EXPR difference "${ef_hundredths} - ${exact_hundredths}")
-if(difference LESS -100 OR difference GREATER 100)
-  message(FATAL_ERROR "EF ${ef} % against the phantom's exact ${exact} %: more than 1 point apart")
+check_ejection_fraction("${WORK_DIR}")
+
+# SPECT (8 frames of 4.5 mm voxels, Gaussian noise by default for this preset).
+file(REMOVE_RECURSE "${WORK_DIR}-spect")
+execute_process(COMMAND "${PROGRAM}" --phantom spect --no-figures --output-dir "${WORK_DIR}-spect" RESULT_VARIABLE rv
+                ERROR_VARIABLE progress)
+if(NOT rv EQUAL 0)
+  message(FATAL_ERROR "CardiacMotionAnalysis --phantom spect failed (${rv}):\n${progress}")
 endif()
-message(STATUS "CardiacMotionAnalysis on the phantom: EF ${ef} % (exact ${exact} %)")
+check_ejection_fraction("${WORK_DIR}-spect")
