@@ -74,13 +74,15 @@ operator<<(std::ostream & out, const LeftVentricleInitializerEnums::Modality val
  *   mid-ventricle's (correlation above 0.3) are the LV; atrial slices, which fill while the ventricle empties,
  *   are not. The blood volume curve gives the ED (largest) and ES (smallest) frames, and its ends the apical
  *   and basal slices; the base is the end with the larger sections (anatomical orientation as a tie-break);
- * - at ED, each slice's cavity at the half-way level between its blood and myocardium intensities, from the middle LV
- *   slice outwards (so that which LV section seeded does not matter), apical sections kept within their basal neighbour
- *   grown by 3 mm (the cavity narrows to the apex), holes filled and the outline made star-shaped about its centroid:
- *   the centre (area-weighted centroid), the long axis (line through the slice centroids, apex to base), the intensity
- *   levels (median of the cavity cores; the mode of a 2-5 mm ring outside the cavity for the myocardium), the wall
- *   thickness (median run of myocardial intensity along rays in the mid slices), and the cavity's spheroid (the section
- *   areas fitted by pi rs^2 (1 - (s - s0)^2 / rl^2) along the axis);
+ * - at ED, each slice's cavity at the half-way level between its blood and myocardium intensities (in bright
+ *   blood after dividing by the blood pool's in-plane trend; dark blood lies near the noise floor, where such a
+ *   trend is noise), from the middle LV slice outwards (so that which LV section seeded does not matter), apical
+ *   sections kept within their basal neighbour grown by 3 mm (the cavity narrows to the apex), holes filled and the
+ *   outline made star-shaped about its centroid: the centre (area-weighted centroid), the long axis (line through
+ *   the slice centroids, apex to base), the intensity levels (median of the cavity cores; the mode of a 2-5 mm ring
+ *   outside the cavity for the myocardium), the wall thickness (median run of myocardial intensity along rays in
+ *   the mid slices), and the cavity's spheroid (the section areas fitted by pi rs^2 (1 - (s - s0)^2 / rl^2) along
+ *   the axis);
  * - per frame, the base plane: the basal edge of the most basal slice that holds cavity, plus the partial
  *   volume of the next slice when it follows the ventricle's phase (a base moving within a slice), so that the
  *   model's basal rim stays where the image shows the base.
