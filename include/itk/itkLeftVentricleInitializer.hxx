@@ -1180,8 +1180,8 @@ LeftVentricleInitializer<TSequence>::Compute()
       // Coil shading: in bright blood the level follows the blood pool's own intensity trend across the slice (a
       // plane fitted to its core, relative to its median), since blood is homogeneous. Flat until the first outline
       // is known, and flat in dark blood: its blood lies near the noise floor (an SNR of 1.5-2 on the SPECT and
-      // black-blood phantoms), where the plane is noise, and dividing by it opened the myocardial ring of half the
-      // SPECT phantom's slices at the half-way level. A plane fitted to the myocardial ring instead follows the
+      // black-blood phantoms), where the plane is noise, and dividing by it opened the myocardial ring of 7 of the
+      // SPECT phantom's 17 slices at the half-way level. A plane fitted to the myocardial ring instead follows the
       // wall's thickness more than the coil (SPECT phantom tracked: EF 58.8 %, exact 54.8).
       std::vector<double> gain(values.size(), 1.0);
       const auto          outline = [&](double level) {
