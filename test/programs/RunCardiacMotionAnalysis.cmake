@@ -27,12 +27,17 @@ function(check_ejection_fraction dir)
   message(STATUS "CardiacMotionAnalysis on ${input}: EF ${ef} % (exact ${exact} %)")
 endfunction()
 
-file(REMOVE_RECURSE "${WORK_DIR}")
-execute_process(COMMAND "${PROGRAM}" --phantom bffe --output-dir "${WORK_DIR}" RESULT_VARIABLE rv
-                ERROR_VARIABLE progress)
-if(NOT rv EQUAL 0)
-  message(FATAL_ERROR "CardiacMotionAnalysis failed (${rv}):\n${progress}")
-endif()
+# The program on a phantom preset into a fresh DIR (extra arguments after DIR); a non-zero exit fails the test.
+function(run_analysis preset dir)
+  file(REMOVE_RECURSE "${dir}")
+  execute_process(COMMAND "${PROGRAM}" --phantom ${preset} ${ARGN} --output-dir "${dir}" RESULT_VARIABLE rv
+                  ERROR_VARIABLE progress)
+  if(NOT rv EQUAL 0)
+    message(FATAL_ERROR "CardiacMotionAnalysis --phantom ${preset} failed (${rv}):\n${progress}")
+  endif()
+endfunction()
+
+run_analysis(bffe "${WORK_DIR}")
 foreach(f summary.json volumes.csv slices.csv strain_aha.csv models.pvd models_0000.vtu models_0014.vtu
           overlays/ED_frame00_slice09.png)
   if(NOT EXISTS "${WORK_DIR}/${f}")
@@ -71,10 +76,5 @@ endif()
 check_ejection_fraction("${WORK_DIR}")
 
 # SPECT (8 frames of 4.5 mm voxels, Gaussian noise by default for this preset).
-file(REMOVE_RECURSE "${WORK_DIR}-spect")
-execute_process(COMMAND "${PROGRAM}" --phantom spect --no-figures --output-dir "${WORK_DIR}-spect" RESULT_VARIABLE rv
-                ERROR_VARIABLE progress)
-if(NOT rv EQUAL 0)
-  message(FATAL_ERROR "CardiacMotionAnalysis --phantom spect failed (${rv}):\n${progress}")
-endif()
+run_analysis(spect "${WORK_DIR}-spect" --no-figures)
 check_ejection_fraction("${WORK_DIR}-spect")
