@@ -650,6 +650,32 @@ TEST(CardiacMotionAnalyzer, SetsUpBothStagesFromTheInitializer)
     << analyzer->GetWarnings()[0];
 }
 
+TEST(CardiacMotionAnalyzer, WarnsOfAStartWallThatIsNotAMeasurement)
+{
+#ifdef DBM_SANITIZED
+  GTEST_SKIP() << "a start fit of half a minute: checked in the optimised build, not under the sanitizers";
+#endif
+  // A wall under the initialiser's 4 mm bound is clamped to it, and the start model built from it carries it: the
+  // analyzer's warnings say so (the program writes them to summary.json); a start model given by the user is not
+  // the initialiser's, and is not warned of.
+  auto   sequence = dbm_tracking::Sequence(dbm_registration::Modality::BrightBlood);
+  auto * phantom = sequence->GetModifiablePhantom();
+  phantom->SetEpicardialShortRadius(phantom->GetEndocardialShortRadius() + 2.5);
+  phantom->SetEpicardialLongRadius(phantom->GetEndocardialLongRadius() + 2.5);
+  auto analyzer = AnalyzerType::New();
+  analyzer->SetSequence(sequence->GetOutput());
+  analyzer->Initialize();
+  const std::string wall = analyzer->GetModifiableInitializer()->GetWallWarning();
+  EXPECT_NE(wall.find("at a bound of the measurement"), std::string::npos) << wall;
+  const auto & warnings = analyzer->GetWarnings();
+  EXPECT_NE(std::find(warnings.begin(), warnings.end(), wall), warnings.end());
+  auto given = AnalyzerType::New();
+  given->SetSequence(sequence->GetOutput());
+  given->SetStartModel(analyzer->GetModifiableModelSource()->GetOutput());
+  given->Initialize();
+  EXPECT_EQ(std::find(given->GetWarnings().begin(), given->GetWarnings().end(), wall), given->GetWarnings().end());
+}
+
 TEST(CardiacMotionAnalyzer, UsageErrorsAreExplained)
 {
   auto analyzer = AnalyzerType::New();

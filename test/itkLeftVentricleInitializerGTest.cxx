@@ -166,6 +166,7 @@ TEST_P(LeftVentricleInitializerOnThePhantom, FindsTheVentricleFromTheImageAlone)
   EXPECT_LT(axisError, std::max(10.0, lean + 4.0));
   EXPECT_LT(std::abs(volumeError), 0.15);
   EXPECT_EQ(initializer->GetModalityWarning(), "");
+  EXPECT_EQ(initializer->GetWallWarning(), "");
   EXPECT_EQ(initializer->GetEndDiastolicFrame(), 0u);
   EXPECT_EQ(initializer->GetEndSystolicFrame(), es);
   // Levels within 20 % of the tissues' (shading moves them about the mean by up to 15 %).
@@ -447,6 +448,37 @@ TEST(LeftVentricleInitializer, AModalityThatDoesNotFitTheImageIsAnError)
     const std::string text = dbm_test::ExceptionText([&] { initializer->Compute(); });
     EXPECT_NE(text.find(std::get<2>(c)), std::string::npos) << text;
     EXPECT_NE(text.find("modality"), std::string::npos) << text;
+  }
+}
+
+TEST(LeftVentricleInitializer, SaysWhenTheWallIsNotAMeasurement)
+{
+  // The wall is measured between 4 and 20 mm. A phantom whose wall is 2.5 mm (under the bound) gets the bound and
+  // a warning that says so; its 10 mm wall gets neither.
+  for (const double wall : { 2.5, 10.0 })
+  {
+    auto source = SourceType::New();
+    source->SetGridPreset(SourceType::GridPresetType::BFFE256x256x18);
+    auto * phantom = source->GetModifiablePhantom();
+    phantom->SetEpicardialShortRadius(phantom->GetEndocardialShortRadius() + wall);
+    phantom->SetEpicardialLongRadius(phantom->GetEndocardialLongRadius() + wall);
+    const auto sequence = Render(source, false);
+    auto       initializer = InitializerType::New();
+    initializer->SetSequence(sequence);
+    initializer->Compute();
+    std::cout << "wall " << wall << " mm: measured " << initializer->GetWallThickness() << " mm, warning \""
+              << initializer->GetWallWarning() << "\"" << std::endl;
+    if (wall < 4.0)
+    {
+      EXPECT_EQ(initializer->GetWallThickness(), 4.0);
+      EXPECT_NE(initializer->GetWallWarning().find("at a bound of the measurement, 4 mm"), std::string::npos)
+        << initializer->GetWallWarning();
+    }
+    else
+    {
+      EXPECT_NEAR(initializer->GetWallThickness(), wall, 1.5);
+      EXPECT_EQ(initializer->GetWallWarning(), "");
+    }
   }
 }
 

@@ -53,7 +53,8 @@ namespace itk
  *
  * Warnings (GetWarnings) say when a stage stopped at its iteration cap, or a frame's blend was not used; from
  * Initialize() on, also when the voxels do not fit the modality (LeftVentricleInitializer::GetModalityWarning:
- * SPECT read as bright blood is otherwise fitted inside out without a word).
+ * SPECT read as bright blood is otherwise fitted inside out without a word), and when the start model's wall is
+ * not a measurement (LeftVentricleInitializer::GetWallWarning).
  *
  * \ingroup DeformableBiomechanicalModels
  */

@@ -71,6 +71,7 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
     // Measured again on the even slices: the levels the boundary criteria use are then every slice's.
     m_Initializer->SetSequence(analysed);
     m_Initializer->Compute();
+    this->StartWarnings();
   }
   const unsigned int frames = static_cast<unsigned int>(m_Sequence->GetLargestPossibleRegion().GetSize(3));
   if (m_StartFrame >= static_cast<int>(frames))
@@ -155,6 +156,11 @@ CardiacMotionAnalyzer<TSequence>::StartWarnings()
   if (!m_Initializer->GetModalityWarning().empty())
   {
     m_Warnings.push_back(m_Initializer->GetModalityWarning());
+  }
+  // A wall the initialiser could not measure is the start model's, when the model is built from it.
+  if (!m_StartModel && !m_Initializer->GetWallWarning().empty())
+  {
+    m_Warnings.push_back(m_Initializer->GetWallWarning());
   }
 }
 

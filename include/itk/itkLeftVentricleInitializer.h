@@ -168,6 +168,10 @@ public:
       m_EndocardialRadius, m_EndocardialLongRadius, m_BaseHeight);
   }
   itkGetConstMacro(WallThickness, double);
+  /** Empty, or why the wall thickness is not a measurement: no ray measured it, or its median lies at a bound of
+   * the measurement (4 or 20 mm) and was clamped there, as on SPECT at 2.25 mm voxels, where the runs start in the
+   * blood. */
+  itkGetConstReferenceMacro(WallWarning, std::string);
   /** Empty, or why the voxels do not fit the modality: cine MR is acquired with in-plane pixels of 3 mm at most
    * (under 2 mm by the usual protocols), SPECT with voxels of 3-7 mm, so pixels coarser than 3.5 mm read as MR, or
    * finer than 2 mm read as SPECT, are probably the wrong modality. The image does not always tell: SPECT read as
@@ -244,6 +248,7 @@ private:
   double                              m_BaseHeight{ 0.0 };
   double                              m_WallThickness{ 0.0 };
   std::string                         m_ModalityWarning;
+  std::string                         m_WallWarning;
   double                              m_BloodIntensity{ 0.0 };
   double                              m_MyocardiumIntensity{ 0.0 };
   double                              m_SpheroidCentreOffset{ 0.0 }; // along the axis from m_Centre

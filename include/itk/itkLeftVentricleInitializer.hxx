@@ -1493,6 +1493,21 @@ LeftVentricleInitializer<TSequence>::Compute()
       }
     }
     m_WallThickness = runs.empty() ? 8.0 : std::min(20.0, std::max(4.0, Median(runs)));
+    // A wall at a bound of the measurement is a measurement that failed (the SPECT phantom at 2.25 mm voxels: its
+    // runs start in the blood, inside the outline held near the end-systolic cavity), and the start model would
+    // carry it: said, not hidden.
+    std::ostringstream text;
+    if (runs.empty())
+    {
+      text << "no wall run was measured beyond the end-diastolic cavity; the start model's wall is the default 8 mm";
+    }
+    else if (Median(runs) <= 4.0 || Median(runs) >= 20.0)
+    {
+      text << "the wall measured beyond the end-diastolic cavity (median " << Median(runs) << " mm over " << runs.size()
+           << " rays) is at a bound of the measurement, " << m_WallThickness
+           << " mm, which the start model takes: check the fitted wall";
+    }
+    m_WallWarning = text.str();
   }
 
   // Base planes per frame: the basal edge of the most basal slice holding cavity, moved by the partial volume of
@@ -1708,6 +1723,7 @@ LeftVentricleInitializer<TSequence>::AnalyseReoriented()
   m_EndocardialLongRadius = nested->m_EndocardialLongRadius;
   m_BaseHeight = nested->m_BaseHeight;
   m_WallThickness = nested->m_WallThickness;
+  m_WallWarning = nested->m_WallWarning;
   m_BloodIntensity = nested->m_BloodIntensity;
   m_MyocardiumIntensity = nested->m_MyocardiumIntensity;
   m_SpheroidCentreOffset = nested->m_SpheroidCentreOffset;
@@ -1862,6 +1878,7 @@ LeftVentricleInitializer<TSequence>::PrintSelf(std::ostream & os, Indent indent)
      << " mm, base height " << m_BaseHeight << " mm, wall " << m_WallThickness << " mm" << std::endl;
   os << indent << "Levels: blood " << m_BloodIntensity << ", myocardium " << m_MyocardiumIntensity << std::endl;
   os << indent << "ModalityWarning: " << (m_ModalityWarning.empty() ? "(none)" : m_ModalityWarning) << std::endl;
+  os << indent << "WallWarning: " << (m_WallWarning.empty() ? "(none)" : m_WallWarning) << std::endl;
 }
 } // namespace itk
 
