@@ -792,6 +792,8 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
     auto       analyzer = AnalyzerType::New();
     analyzer->SetSequence(patient.Sequence);
     analyzer->Compute();
+    // The start model's wall is measured on the evened slices too, not clamped.
+    EXPECT_EQ(analyzer->GetModifiableInitializer()->GetWallWarning(), "") << bound.name;
     std::vector<unsigned int> ed, es;
     for (const auto & c : patient.Endocardium)
     {

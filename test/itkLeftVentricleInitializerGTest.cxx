@@ -336,6 +336,7 @@ TEST(LeftVentricleInitializer, FindsTheVentricleOfTheSunnybrookPatients)
     auto       initializer = InitializerType::New();
     initializer->SetSequence(p.Sequence);
     initializer->Compute();
+    EXPECT_EQ(initializer->GetWallWarning(), "") << name; // its wall is a measurement (9.5 and 5.5 mm)
     // The experts' cavity at ED: area-weighted centroid of the contours, and the line through their centroids.
     const double                 sx = p.Sequence->GetSpacing()[0], sy = p.Sequence->GetSpacing()[1];
     Eigen::Vector3d              centre = Eigen::Vector3d::Zero();

@@ -674,6 +674,7 @@ LeftVentricleInitializer<TSequence>::Compute()
               "blood";
     }
     m_ModalityWarning = text.str();
+    m_WallWarning.clear(); // measured below; an exception before then leaves none from an earlier sequence
   }
   const bool   bright = m_Modality == ModalityType::BrightBloodMR;
   const size_t sliceSize = static_cast<size_t>(X) * Y;
@@ -1492,18 +1493,20 @@ LeftVentricleInitializer<TSequence>::Compute()
         }
       }
     }
-    m_WallThickness = runs.empty() ? 8.0 : std::min(20.0, std::max(4.0, Median(runs)));
-    // A wall at a bound of the measurement is a measurement that failed (the SPECT phantom at 2.25 mm voxels: its
-    // runs start in the blood, inside the outline held near the end-systolic cavity), and the start model would
-    // carry it: said, not hidden.
+    // The measurement's range; a median at either end is a measurement that failed (the SPECT phantom at 2.25 mm
+    // voxels: its runs start in the blood, inside the outline held near the end-systolic cavity), and the start
+    // model would carry it: said, not hidden.
+    constexpr double thinnest = 4.0, thickest = 20.0;
+    const double     median = runs.empty() ? 0.0 : Median(runs);
+    m_WallThickness = runs.empty() ? 8.0 : std::min(thickest, std::max(thinnest, median));
     std::ostringstream text;
     if (runs.empty())
     {
       text << "no wall run was measured beyond the end-diastolic cavity; the start model's wall is the default 8 mm";
     }
-    else if (Median(runs) <= 4.0 || Median(runs) >= 20.0)
+    else if (median <= thinnest || median >= thickest)
     {
-      text << "the wall measured beyond the end-diastolic cavity (median " << Median(runs) << " mm over " << runs.size()
+      text << "the wall measured beyond the end-diastolic cavity (median " << median << " mm over " << runs.size()
            << " rays) is at a bound of the measurement, " << m_WallThickness
            << " mm, which the start model takes: check the fitted wall";
     }
