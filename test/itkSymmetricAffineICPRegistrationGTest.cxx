@@ -48,15 +48,21 @@ Step(double x)
   return 1.0 / (1.0 + std::exp(-x / 0.7));
 }
 
-// A 60^3 image on a 1 mm grid centred at 0 with the given intensity at each voxel centre (in visiting order).
+// A 60^3 image on a 1 mm grid centred at 0 with the given intensity at each voxel centre (in visiting order); or
+// another number of slices, another slice spacing (z), also centred.
 template <typename F>
 ImageType::Pointer
-GridImage(F && intensity)
+GridImage(F && intensity, unsigned int slices = 60, double sliceSpacing = 1.0)
 {
   auto image = ImageType::New();
-  image->SetRegions(itk::Size<3>{ { 60, 60, 60 } });
+  image->SetRegions(itk::Size<3>{ { 60, 60, slices } });
+  ImageType::SpacingType spacing;
+  spacing.Fill(1.0);
+  spacing[2] = sliceSpacing;
+  image->SetSpacing(spacing);
   ImageType::PointType origin;
   origin.Fill(-29.5);
+  origin[2] = -0.5 * (slices - 1.0) * sliceSpacing;
   image->SetOrigin(origin);
   image->Allocate();
   itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetLargestPossibleRegion());
@@ -938,4 +944,133 @@ TEST(SymmetricAffineICPRegistration, ChangingTheSearchOrTheStartTransformRunsItA
   EXPECT_GT(registration->GetOutput()->GetPoint(0).EuclideanDistanceTo(before), 0.0);
   registration->Update();
   EXPECT_EQ(runs.Runs(), 3u);
+}
+
+TEST(BoundaryPointSearch, PlacesASurfaceWithinAThickSliceByItsPartialVolume)
+{
+  // A cup of myocardium (100) around a cavity of blood (800): |x|, |y| < 10 mm above a floor at z_f, imaged in 10 mm
+  // slices (centres z = -35 ... 35) of 1 mm pixels, each the exact mean over its slab. The model's floor is at
+  // z = -5, the middle of a slab, its wall 20 mm thick below. The floor's matches must be z_f, wherever it lies in
+  // the slabs, exactly: the gradient across the slices does not resolve it, the slabs' means do.
+  auto                                                          block = dbm_test::CubeBlock(10, 5.0, false, -25.0);
+  const auto                                                    all = itk::TetrahedralMeshTopology::GetPositions(block);
+  std::vector<ModelType::PointType>                             points;
+  std::vector<itk::BiomechanicalModel::TetrahedronConnectivity> tets;
+  std::map<itk::IdentifierType, itk::IdentifierType>            renumbered;
+  for (const auto & tet : block->GetTetrahedra())
+  {
+    ModelType::PointType centroid;
+    centroid.Fill(0.0);
+    for (const auto v : tet)
+      for (unsigned int d = 0; d < 3; ++d)
+        centroid[d] += 0.25 * all[v][d];
+    if (std::abs(centroid[0]) < 10.0 && std::abs(centroid[1]) < 10.0 && centroid[2] > -5.0)
+      continue; // the cavity
+    auto kept = tet;
+    for (auto & v : kept)
+    {
+      const auto it = renumbered.emplace(v, points.size());
+      if (it.second)
+        points.push_back(all[v]);
+      v = it.first->second;
+    }
+    tets.push_back(kept);
+  }
+  auto model = ModelType::New();
+  model->SetGeometry(points, tets);
+  model->InitializeStandardAttributes();
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+  {
+    const auto p = model->GetPoint(v);
+    const bool cavity = std::abs(p[0]) <= 10.0 + 1e-9 && std::abs(p[1]) <= 10.0 + 1e-9 && p[2] >= -5.0 - 1e-9;
+    model->SetSurfaceTag(
+      v, static_cast<int>(cavity ? itk::SurfaceTagFlag::EndocardiumLV : itk::SurfaceTagFlag::Epicardium));
+  }
+  const itk::TetrahedralMeshTopology topology(model);
+  const auto                         rest = itk::TetrahedralMeshTopology::GetPositions(model);
+  const auto                         normals = topology.ComputeVertexNormals(rest);
+  const double                       blood = 800.0, myocardium = 100.0;
+  const auto                         cup = [&](double floor) { // slices centred at z = -35 ... 35
+    return GridImage(
+      [&](const ImageType::PointType & p) {
+        const double above = std::max(0.0, std::min(1.0, (p[2] + 5.0 - floor) / 10.0)); // of the slab, blood
+        const bool   inside = std::abs(p[0]) < 10.0 && std::abs(p[1]) < 10.0;
+        return inside ? myocardium + (blood - myocardium) * above : myocardium;
+      },
+      8,
+      10.0);
+  };
+  auto search = SearchType::New();
+  auto plain = SearchType::New();
+  auto endocardium = RisingEdge(12.0);
+  plain->SetSurfaceParameters(Surface::EndocardiumLV, endocardium);
+  plain->SetSurfaceParameters(Surface::Epicardium, SearchType::SurfaceParameters{ 0.0 });
+  endocardium.SlabBeyondLevel = blood;
+  endocardium.SlabInsideLevel = myocardium;
+  endocardium.Weight = 0.8;
+  search->SetSurfaceParameters(Surface::EndocardiumLV, endocardium);
+  search->SetSurfaceParameters(Surface::Epicardium, SearchType::SurfaceParameters{ 0.0 });
+  search->SetSlabWeight(0.25);
+  // Floors inside the vertex's slab (-10 to 0), on its edges, and in the slabs on either side.
+  for (const double floor : { -5.0, -7.5, -2.2, -9.1, -0.6, -10.0, 0.0, -12.0, 3.4 })
+  {
+    const auto   image = cup(floor);
+    const auto   target = search->Bind(image, model, topology);
+    const auto   matches = search->Search(target, rest, normals);
+    unsigned int checked = 0;
+    for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+    {
+      const auto & p = rest[target.SurfaceVertices[s]];
+      if (!(std::abs(p[2] + 5.0) < 1e-9 && std::abs(p[0]) < 6.0 && std::abs(p[1]) < 6.0))
+        continue; // the floor, away from its edges
+      ASSERT_TRUE(matches[s].Found) << "floor " << floor;
+      EXPECT_NEAR(matches[s].Point[2], floor, 1e-3) << "floor " << floor;
+      EXPECT_NEAR(matches[s].Distance, floor + 5.0, 1e-3) << "floor " << floor; // along the normal, +z
+      EXPECT_DOUBLE_EQ(matches[s].Weight, 0.8 * 0.25);
+      ++checked;
+    }
+    EXPECT_EQ(checked, 9u) << "floor " << floor;
+  }
+  // A floor 3 mm thick: with the surface at -7.5 the slab from -10 to 0 holds 2.5 mm of wall below it, more than
+  // the 0.5 mm of model left there, so the slab may hold what lies behind the wall and no partial-volume match is
+  // made: the matches are the plain search's.
+  auto thin = rest;
+  for (auto & p : thin)
+    if (p[2] < -5.0 - 1e-9)
+      p[2] = -8.0 + (p[2] + 25.0) * 0.01;
+  for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+    model->SetPoint(v, thin[v]);
+  const itk::TetrahedralMeshTopology thinTopology(model);
+  const auto                         thinNormals = thinTopology.ComputeVertexNormals(thin);
+  const auto                         image = cup(-7.5);
+  const auto                         target = search->Bind(image, model, thinTopology);
+  const auto                         matches = search->Search(target, thin, thinNormals);
+  const auto   plainMatches = plain->Search(plain->Bind(image, model, thinTopology), thin, thinNormals);
+  unsigned int checked = 0;
+  for (itk::SizeValueType s = 0; s < matches.size(); ++s)
+  {
+    const auto & p = rest[target.SurfaceVertices[s]];
+    if (!(std::abs(p[2] + 5.0) < 1e-9 && std::abs(p[0]) < 6.0 && std::abs(p[1]) < 6.0))
+      continue;
+    EXPECT_EQ(matches[s].Found, plainMatches[s].Found);
+    EXPECT_EQ(matches[s].Distance, plainMatches[s].Distance);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9u);
+  // Parameters that cannot mean anything are errors that name them.
+  const auto fails = [&](const std::string & expected) {
+    EXPECT_NE(dbm_test::ExceptionText([&] { search->Search(target, thin, thinNormals); }).find(expected),
+              std::string::npos)
+      << expected;
+  };
+  search->SetSlabWeight(-1.0);
+  fails("slab weight -1 must be non-negative and finite");
+  search->SetSlabWeight(0.25);
+  search->SetSlabMinimumCosine(0.0);
+  fails("slab minimum cosine 0 must lie in (0, 1]");
+  search->SetSlabMinimumCosine(0.7);
+  endocardium.SlabBeyondLevel = std::numeric_limits<double>::quiet_NaN();
+  search->SetSurfaceParameters(Surface::EndocardiumLV, endocardium);
+  fails("slab levels beyond nan and inside 100 of the itk::BoundaryPointSearchEnums::SurfaceClass::EndocardiumLV "
+        "must be finite");
 }

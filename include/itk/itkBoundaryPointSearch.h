@@ -81,6 +81,17 @@ operator<<(std::ostream & out, const BoundaryPointSearchEnums::SurfaceClass valu
  * systole). A smooth surface sampled at the mesh's resolution departs from its neighbours' mean by much less than
  * a few spacings; at a sharp corner of the model it does not, so matches there may be dropped.
  *
+ * A surface that crosses thick slices can be placed by their partial volume (an addition to the paper; per surface,
+ * SurfaceParameters::SlabBeyondLevel and SlabInsideLevel, off by default). On an image whose largest spacing is at
+ * least twice its smallest, a slice's value at a pixel is the mean over its slab of the column through the pixel,
+ * which the profile's gradient does not resolve: across 10 mm slices it follows the cavity's widest section in the
+ * slab. For a vertex whose normal lies within acos(SlabMinimumCosine) of the slice axis, the pair of slabs along its
+ * column whose fractions f = (value - inside) / (beyond - inside) cross one half holds the surface, at
+ * top + h (1 - f_j - f_j+1) between their centres, read from the one slab it lies in; the match is that height's
+ * distance along n (parallel planes), with weight SlabWeight times the surface's. The slab's part on the model's side
+ * of the surface must be the model's wall (the wall's other side, as for MinimumWallThickness), or the slab may hold
+ * what lies behind it, and the gradient match stays. The levels are the tissues' as the image shows them there.
+ *
  * Parameters depend on the kind of surface, read from the model's SurfaceTag (LV endocardium, RV
  * endocardium, epicardium, base, untagged), since the profile across the endocardium and across the
  * epicardium differ; a vertex on the basal rim counts as base. Per anatomical region (the RegionLabel of
@@ -130,6 +141,10 @@ public:
     // A match is dropped when it lies farther along the vertex normal from the mean of its neighbours' matches
     // than this many times the image's spacing along the normal; 0: no check (see the class comment).
     double NeighbourhoodTolerance{ 0.0 };
+    // Partial-volume matches across thick slices (see the class comment): the intensity of the tissue beyond the
+    // surface (blood, for the endocardium) and on the model's side (myocardium); equal (default): none.
+    double SlabBeyondLevel{ 0.0 };
+    double SlabInsideLevel{ 0.0 };
   };
   struct RegionParameters
   {
@@ -183,6 +198,12 @@ public:
    * (default): matches may lie across the wall. */
   itkSetMacro(MinimumWallThickness, double);
   itkGetConstMacro(MinimumWallThickness, double);
+  /** Partial-volume matches: the least |n . slice normal| of a vertex that takes one (default 0.7), and their weight
+   * relative to an in-plane match (default 1). */
+  itkSetMacro(SlabMinimumCosine, double);
+  itkGetConstMacro(SlabMinimumCosine, double);
+  itkSetMacro(SlabWeight, double);
+  itkGetConstMacro(SlabWeight, double);
   /** Distance from a candidate at which the model-side intensity is read, mm (default 1.5). */
   itkSetMacro(InsideOffset, double);
   itkGetConstMacro(InsideOffset, double);
@@ -226,6 +247,14 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  // The partial-volume match of surface vertex s, if its normal crosses the slices along the image's thick axis;
+  // sample(index, value) reads the image at a continuous index.
+  template <typename TSample>
+  void
+  MatchAcrossSlabs(const Target & target, const std::vector<PointType> & positions,
+                   const std::vector<VectorType> & normals, SizeValueType s, unsigned int axis, double weight,
+                   double extent, const TSample & sample, Match & match) const;
+
   std::array<SurfaceParameters, NumberOfSurfaceClasses> m_Surface;
   std::map<int, RegionParameters>                       m_Regions;
   double                                                m_ExtentScale{ 1.0 };
@@ -235,6 +264,8 @@ private:
   double                                                m_AutomaticSmoothingFactor{ 0.5 };
   double                                                m_InsideOffset{ 1.5 };
   double                                                m_MinimumWallThickness{ -1.0 };
+  double                                                m_SlabMinimumCosine{ 0.7 };
+  double                                                m_SlabWeight{ 1.0 };
 };
 } // namespace itk
 

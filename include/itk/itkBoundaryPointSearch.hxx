@@ -27,6 +27,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 
 namespace itk
 {
@@ -160,6 +162,23 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     itkExceptionMacro("inside offset " << m_InsideOffset
                                        << " mm must be non-negative (it is read on the model's side)");
   }
+  if (!(m_SlabWeight >= 0.0) || !std::isfinite(m_SlabWeight))
+  {
+    itkExceptionMacro("slab weight " << m_SlabWeight << " must be non-negative and finite");
+  }
+  if (!(m_SlabMinimumCosine > 0.0 && m_SlabMinimumCosine <= 1.0))
+  {
+    itkExceptionMacro("slab minimum cosine " << m_SlabMinimumCosine << " must lie in (0, 1]");
+  }
+  for (unsigned int c = 0; c < NumberOfSurfaceClasses; ++c)
+  {
+    if (!std::isfinite(m_Surface[c].SlabBeyondLevel) || !std::isfinite(m_Surface[c].SlabInsideLevel))
+    {
+      itkExceptionMacro("slab levels beyond " << m_Surface[c].SlabBeyondLevel << " and inside "
+                                              << m_Surface[c].SlabInsideLevel << " of the "
+                                              << static_cast<SurfaceClass>(c) << " must be finite");
+    }
+  }
   for (unsigned int c = 0; c < NumberOfSurfaceClasses; ++c)
   {
     const double tolerance = m_Surface[c].NeighbourhoodTolerance;
@@ -275,6 +294,24 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     value = static_cast<double>(lerp(plane(p), plane(p + step[2]), distance[2]));
     return true;
   };
+  // Across thick slices (the largest spacing at least twice the smallest) a slice's value at a pixel is the mean
+  // over its slab of what the column through the pixel crosses: where a surface crosses the slices, that mean places
+  // it within the slab (MatchAcrossSlabs), which the profile's gradient does not resolve.
+  int slabAxis = -1;
+  {
+    unsigned int thickest = 0;
+    for (unsigned int i = 1; i < ImageType::ImageDimension; ++i)
+    {
+      if (spacing[i] > spacing[thickest])
+      {
+        thickest = i;
+      }
+    }
+    if (spacing[thickest] >= 2.0 * smallest)
+    {
+      slabAxis = static_cast<int>(thickest);
+    }
+  }
   // Per work unit, the buffers of one profile, reused from vertex to vertex.
   struct Scratch
   {
@@ -425,6 +462,11 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       m.Point = positions[v] + normals[v] * m.Distance;
       m.Weight = weight * resolution(normals[v]);
     }
+    if (slabAxis >= 0 && p.SlabBeyondLevel != p.SlabInsideLevel)
+    {
+      this->MatchAcrossSlabs(
+        target, positions, normals, s, static_cast<unsigned int>(slabAxis), weight, extent, sample, matches[s]);
+    }
   };
   MultiThreaderBase::Pointer own;
   if (threader == nullptr)
@@ -490,6 +532,85 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
 }
 
 template <typename TImage>
+template <typename TSample>
+void
+BoundaryPointSearch<TImage>::MatchAcrossSlabs(const Target & target, const std::vector<PointType> & positions,
+                                              const std::vector<VectorType> & normals, SizeValueType s,
+                                              unsigned int axis, double weight, double extent, const TSample & sample,
+                                              Match & match) const
+{
+  const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
+  const auto &              direction = target.Image->GetDirection();
+  const double              h = target.Image->GetSpacing()[axis];
+  const IdentifierType      v = target.SurfaceVertices[s];
+  const VectorType &        n = normals[v];
+  double                    along = 0.0;
+  for (unsigned int j = 0; j < 3; ++j)
+  {
+    along += n[j] * direction(j, axis);
+  }
+  const double c = std::abs(along);
+  if (!(c >= m_SlabMinimumCosine))
+  {
+    return;
+  }
+  const IndexValueType sign = along > 0.0 ? 1 : -1; // the slabs beyond the surface lie this way
+  const auto           index = target.Image->template TransformPhysicalPointToContinuousIndex<double>(positions[v]);
+  const auto           k0 = static_cast<IndexValueType>(std::lround(index[axis]));
+  const double         vertexU = sign * (index[axis] - k0) * h; // the vertex's height in slab k0, towards beyond
+  // The model's wall behind the vertex (perpendicular to the surface); none found within the search's reach at
+  // Bind: thicker than that.
+  const bool   crossed = s < target.Wall.size() && target.Wall[s].Found;
+  const double wall =
+    crossed ? -((target.Wall[s].Point(positions) - positions[v]) * n) : std::numeric_limits<double>::infinity();
+  // The pair of slabs (j, and j + 1 beyond it) whose fractions of the way from the model's side's level to the
+  // beyond's cross one half holds the surface between their centres, at top_j + h (1 - f_j - f_j+1); its height
+  // is then read from the one slab it lies in, whose other part must be the tissue the levels say. Pairs nearest
+  // the vertex first.
+  const bool above = vertexU >= 0.0;
+  for (const IndexValueType m : { above ? IndexValueType{ 0 } : IndexValueType{ -1 },
+                                  above ? IndexValueType{ -1 } : IndexValueType{ 0 },
+                                  above ? IndexValueType{ 1 } : IndexValueType{ -2 },
+                                  above ? IndexValueType{ -2 } : IndexValueType{ 1 } })
+  {
+    const IndexValueType kHere = k0 + sign * m, kBeyond = k0 + sign * (m + 1);
+    double               here[3], beyond[3], valueHere = 0.0, valueBeyond = 0.0;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      here[d] = beyond[d] = index[d];
+    }
+    here[axis] = static_cast<double>(kHere);
+    beyond[axis] = static_cast<double>(kBeyond);
+    if (!sample(here, valueHere) || !sample(beyond, valueBeyond) || !std::isfinite(valueHere) ||
+        !std::isfinite(valueBeyond))
+    {
+      continue;
+    }
+    const double f = (valueHere - p.SlabInsideLevel) / (p.SlabBeyondLevel - p.SlabInsideLevel);
+    const double fBeyond = (valueBeyond - p.SlabInsideLevel) / (p.SlabBeyondLevel - p.SlabInsideLevel);
+    if (!(f <= 0.5 && fBeyond >= 0.5))
+    {
+      continue;
+    }
+    const double top = m * h + 0.5 * h;
+    const bool   inBeyond = 1.0 - f - fBeyond >= 0.0;
+    const double surfaceU = inBeyond ? top + h * (1.0 - fBeyond) : top - h * f;
+    const double slabBottom = inBeyond ? top : top - h;
+    const double distance = (surfaceU - vertexU) * c; // along n, between parallel planes
+    // The slab's part on the model's side of the surface must be the model's wall, not what lies behind it.
+    if (std::abs(distance) <= extent && (surfaceU - slabBottom) * c <= wall + distance &&
+        !(m_MinimumWallThickness >= 0.0 && wall + distance < m_MinimumWallThickness))
+    {
+      match.Found = true;
+      match.Distance = distance;
+      match.Point = positions[v] + n * distance;
+      match.Weight = weight * m_SlabWeight;
+    }
+    break;
+  }
+}
+
+template <typename TImage>
 double
 BoundaryPointSearch<TImage>::GetEffectiveProfileSmoothing(const ImageType * image) const
 {
@@ -540,11 +661,13 @@ BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
     const auto & p = m_Surface[c];
     os << indent << names[c] << ": extent " << p.Extent << " mm, inside [" << p.InsideMinimum << ", " << p.InsideMaximum
        << "], gradient >= " << p.GradientThreshold << " sign " << p.GradientSign << ", weight " << p.Weight
-       << ", neighbourhood tolerance " << p.NeighbourhoodTolerance << std::endl;
+       << ", neighbourhood tolerance " << p.NeighbourhoodTolerance << ", slab levels beyond " << p.SlabBeyondLevel
+       << " inside " << p.SlabInsideLevel << std::endl;
   }
   os << indent << "AnisotropyWeighting: " << m_AnisotropyWeighting << std::endl;
   os << indent << "ProfileSmoothing: " << m_ProfileSmoothing
      << (m_ProfileSmoothing < 0.0 ? " (automatic: half the smallest spacing)" : " mm") << std::endl;
+  os << indent << "SlabMinimumCosine: " << m_SlabMinimumCosine << ", SlabWeight: " << m_SlabWeight << std::endl;
   os << indent << "ExtentScale: " << m_ExtentScale << ", ProfileStep: " << m_ProfileStep
      << ", InsideOffset: " << m_InsideOffset << ", MinimumWallThickness: " << m_MinimumWallThickness << std::endl;
 }
