@@ -85,6 +85,9 @@ Usage(const char * name)
     << "                     (CardiacMotionAnalyzer::HoldApex; held by default in MR, never in SPECT)\n"
     << "  --no-slice-normalization  fit the slices as they are, without evening out their intensity levels\n"
     << "                     (CardiacMotionAnalyzer::NormalizeSliceIntensities; on by default)\n"
+    << "  --slab-partial-volume  place the apical cap within its thick slice by the slice's partial volume\n"
+    << "                     (CardiacMotionAnalyzer::SlabPartialVolume; off by default: it helped the\n"
+    << "                     black-blood phantom and not the real bright-blood hearts, see the README)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
     << "Phantom options (with --phantom): --ef F (default 0.55), --frames N, --noise none|gaussian|rician\n"
     << "  (default: rician for the MR presets, which are magnitude images; gaussian for spect, counts),\n"
@@ -128,7 +131,7 @@ main(int argc, char * argv[])
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0, neighbourhood = 0.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
-  bool        figures = true, holdApex = true, normalizeSlices = true;
+  bool        figures = true, holdApex = true, normalizeSlices = true, slabPartialVolume = false;
   auto        subdivision = itk::LeftVentricleModelSource::SubdivisionType::Kuhn;
   int         restUpdates = -1;
   for (int i = 1; i < argc; ++i)
@@ -181,6 +184,8 @@ main(int argc, char * argv[])
       holdApex = false;
     else if (option == "--no-slice-normalization")
       normalizeSlices = false;
+    else if (option == "--slab-partial-volume")
+      slabPartialVolume = true;
     else if (!option.empty() && option[0] == '-')
     {
       std::cerr << "unknown option " << option << " (see --help)\n";
@@ -286,6 +291,7 @@ main(int argc, char * argv[])
     analyzer->SetSearchExtent(extent);
     analyzer->SetEpicardialNeighbourhoodTolerance(neighbourhood);
     analyzer->SetHoldApex(holdApex);
+    analyzer->SetSlabPartialVolume(slabPartialVolume);
     analyzer->GetModifiableModelSource()->SetSubdivision(subdivision);
     analyzer->SetNormalizeSliceIntensities(normalizeSlices);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
@@ -403,6 +409,8 @@ main(int argc, char * argv[])
            << "    \"hold_apex\": {\"value\": " << (deform->GetHasApexPlane() ? "true" : "false")
            << ", \"automatic\": false},\n"
            << "    \"slice_normalization\": {\"value\": " << (normalizeSlices ? "true" : "false")
+           << ", \"automatic\": false},\n"
+           << "    \"slab_partial_volume\": {\"value\": " << (slabPartialVolume ? "true" : "false")
            << ", \"automatic\": false},\n"
            << "    \"slice_intensity_scales\": {\"value\": " << list(analyzer->GetSliceIntensityScales())
            << ", \"automatic\": true},\n"

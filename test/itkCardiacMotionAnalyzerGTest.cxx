@@ -179,6 +179,7 @@ struct PhantomCase
   bool                       SubSteps;         // whether a frame's base must be brought to its plane in sub-steps
   unsigned int               FitsAtCap;        // fits that may stop at their iteration cap instead of settling
   double                     Section;          // relative, each slice's section inside the cavity at ED and ES
+  bool                       SlabPartialVolume{ false }; // CardiacMotionAnalyzer::SlabPartialVolume
 };
 
 // GoogleTest prints a parameter as its bytes otherwise: the modality (also the case's name).
@@ -186,6 +187,8 @@ void
 PrintTo(const PhantomCase & c, std::ostream * os)
 {
   dbm_registration::PrintTo(c.Modality, os);
+  if (c.SlabPartialVolume)
+    *os << "SlabPartialVolume";
 }
 
 class CardiacMotionAnalyzerOnThePhantom : public ::testing::TestWithParam<PhantomCase>
@@ -204,6 +207,7 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
   auto                        analyzer = AnalyzerType::New();
   analyzer->SetSequence(sequence->GetOutput());
   analyzer->SetModality(AnalyzerModality(modality));
+  analyzer->SetSlabPartialVolume(c.SlabPartialVolume);
   analyzer->Compute();
   const unsigned int N = analyzer->GetNumberOfFrames();
   ASSERT_EQ(N, sequence->GetNumberOfFrames());
@@ -309,6 +313,10 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 // 0.065-0.138, Ecc and Ell stay within theirs (doc/CardiacMotionAnalysis-measurements.md). Most of the systematic part
 // is sliding along the walls that the image does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below).
 // Fits at their cap: bFFE none, black-blood 3, SPECT 3.
+// Black blood again with the apical cap placed by the slices' partial volume (CardiacMotionAnalyzer::
+// SlabPartialVolume, off by default): EF 53.3 %, volumes within 4.5 %, 0.72 mm; its apical cap's strain is further
+// off (segment 17 Ell 0.17 against the exact -0.11: the tip is held where it is, the epicardial apex below the
+// stack is not seen).
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
   // Per case: EF, volume, distance, strain (Err, Ecc, Ell), myocardium, closure, sub-steps, fits at cap, section.
@@ -333,7 +341,18 @@ INSTANTIATE_TEST_SUITE_P(
                  false,
                  3,
                  0.07 },
-    PhantomCase{ dbm_registration::Modality::SPECT, 1.0, 0.09, 0.15, { 0.17, 0.11, 0.09 }, 0.07, 1.5, false, 3, 0.08 }),
+    PhantomCase{ dbm_registration::Modality::SPECT, 1.0, 0.09, 0.15, { 0.17, 0.11, 0.09 }, 0.07, 1.5, false, 3, 0.08 },
+    PhantomCase{ dbm_registration::Modality::BlackBlood,
+                 1.5,
+                 0.055,
+                 0.75,
+                 { 0.20, 0.18, 0.29 },
+                 0.05,
+                 8.0,
+                 false,
+                 3,
+                 0.07,
+                 true }),
   ::testing::PrintToStringParamName());
 
 namespace

@@ -109,6 +109,16 @@ public:
   itkSetMacro(HoldApex, bool);
   itkGetConstMacro(HoldApex, bool);
   itkBooleanMacro(HoldApex);
+  /** Place the LV endocardium where it crosses thick slices (the apical cap) by the slices' partial volume
+   * (BoundaryPointSearch::SurfaceParameters::SlabBeyondLevel, with the initialiser's blood and myocardium levels),
+   * not only by the profiles' gradient, which across a 10 mm slab follows the cavity's widest section in it (default
+   * off). Measured on the black-blood phantom (10 mm slices): EF 53.3 % (exact 54.3; 52.0 without), worst frame
+   * volume 4.5 % (6.4), worst mean surface distance 0.72 mm (2.05). On both Sunnybrook patients (bright blood) the
+   * study's levels do not hold at the apex and the fits got worse (SCD0000201's ED contour distance 2.78 mm against
+   * 2.44), hence off; see the README. Set by Initialize(). */
+  itkSetMacro(SlabPartialVolume, bool);
+  itkGetConstMacro(SlabPartialVolume, bool);
+  itkBooleanMacro(SlabPartialVolume);
   /** Divide each slice by the initialiser's level for it before the fit (LeftVentricleInitializer::
    * GetSliceIntensityScales, SliceIntensityNormalizationImageFilter), so that the boundary criteria, measured once
    * for the heart, hold on every slice (default on). On Sunnybrook SCD0000201, whose blood pool is twice as bright
@@ -235,6 +245,7 @@ private:
   double                                  m_SearchExtent{ 10.0 };
   double                                  m_EpicardialNeighbourhoodTolerance{ 0.0 };
   bool                                    m_HoldApex{ true };
+  bool                                    m_SlabPartialVolume{ false };
   bool                                    m_NormalizeSliceIntensities{ true };
   ModelType::ConstPointer                 m_StartModel;
   int                                     m_StartFrame{ -1 };

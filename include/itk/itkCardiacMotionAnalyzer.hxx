@@ -132,6 +132,20 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   deform->SetMaximumNumberOfIterations(1000);
   deform->SetConvergenceTolerance(1e-3);
   deform->SetNumberOfRestShapeUpdates(2);
+  if (m_SlabPartialVolume)
+  {
+    // A quarter of an in-plane match's weight: at the full weight the held cap kept the black-blood phantom's
+    // systolic walls from contracting (end-systolic volume 9.6 % large, 7 fits at their cap); at a quarter 4.5 %.
+    for (auto * search : { registration->GetModifiableBoundarySearch(), deform->GetModifiableBoundarySearch() })
+    {
+      using SurfaceClass = typename TrackerType::DeformableFilterType::SearchType::SurfaceClass;
+      auto endocardium = search->GetSurfaceParameters(SurfaceClass::EndocardiumLV);
+      endocardium.SlabBeyondLevel = m_Initializer->GetBloodIntensity();
+      endocardium.SlabInsideLevel = m_Initializer->GetMyocardiumIntensity();
+      search->SetSurfaceParameters(SurfaceClass::EndocardiumLV, endocardium);
+      search->SetSlabWeight(0.25);
+    }
+  }
   if (m_HoldApex && m_Modality != ModalityType::SPECT)
   {
     // The cavity ends within the most apical slice that shows it: across thick slices little else holds the apex.
@@ -361,6 +375,7 @@ CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) co
   os << indent << "SearchExtent: " << m_SearchExtent << " mm" << std::endl;
   os << indent << "EpicardialNeighbourhoodTolerance: " << m_EpicardialNeighbourhoodTolerance << std::endl;
   os << indent << "HoldApex: " << m_HoldApex << std::endl;
+  os << indent << "SlabPartialVolume: " << m_SlabPartialVolume << std::endl;
   os << indent << "NormalizeSliceIntensities: " << m_NormalizeSliceIntensities << std::endl;
   os << indent << "SliceIntensityScales: " << m_Normalization->GetScales() << std::endl;
   os << indent << "StartModel: " << (m_StartModel ? "given" : "generic, fitted to the start frame") << std::endl;
