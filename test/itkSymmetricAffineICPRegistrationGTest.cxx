@@ -1011,6 +1011,9 @@ TEST(BoundaryPointSearch, PlacesASurfaceWithinAThickSliceByItsPartialVolume)
   search->SetSurfaceParameters(Surface::EndocardiumLV, endocardium);
   search->SetSurfaceParameters(Surface::Epicardium, SearchType::SurfaceParameters{ 0.0 });
   search->SetSlabWeight(0.25);
+  const auto onFloor = [](const ModelType::PointType & p) { // away from its edges
+    return std::abs(p[2] + 5.0) < 1e-9 && std::abs(p[0]) < 6.0 && std::abs(p[1]) < 6.0;
+  };
   // Floors inside the vertex's slab (-10 to 0), on its edges, and in the slabs on either side.
   for (const double floor : { -5.0, -7.5, -2.2, -9.1, -0.6, -10.0, 0.0, -12.0, 3.4 })
   {
@@ -1020,9 +1023,8 @@ TEST(BoundaryPointSearch, PlacesASurfaceWithinAThickSliceByItsPartialVolume)
     unsigned int checked = 0;
     for (itk::SizeValueType s = 0; s < matches.size(); ++s)
     {
-      const auto & p = rest[target.SurfaceVertices[s]];
-      if (!(std::abs(p[2] + 5.0) < 1e-9 && std::abs(p[0]) < 6.0 && std::abs(p[1]) < 6.0))
-        continue; // the floor, away from its edges
+      if (!onFloor(rest[target.SurfaceVertices[s]]))
+        continue;
       ASSERT_TRUE(matches[s].Found) << "floor " << floor;
       EXPECT_NEAR(matches[s].Point[2], floor, 1e-3) << "floor " << floor;
       EXPECT_NEAR(matches[s].Distance, floor + 5.0, 1e-3) << "floor " << floor; // along the normal, +z
@@ -1049,8 +1051,7 @@ TEST(BoundaryPointSearch, PlacesASurfaceWithinAThickSliceByItsPartialVolume)
   unsigned int checked = 0;
   for (itk::SizeValueType s = 0; s < matches.size(); ++s)
   {
-    const auto & p = rest[target.SurfaceVertices[s]];
-    if (!(std::abs(p[2] + 5.0) < 1e-9 && std::abs(p[0]) < 6.0 && std::abs(p[1]) < 6.0))
+    if (!onFloor(rest[target.SurfaceVertices[s]]))
       continue;
     EXPECT_EQ(matches[s].Found, plainMatches[s].Found);
     EXPECT_EQ(matches[s].Distance, plainMatches[s].Distance);

@@ -247,6 +247,17 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  // n . the image's axis (a column of its direction): the one place the search projects a normal on the grid.
+  static double
+  AlongAxis(const typename ImageType::DirectionType & direction, const VectorType & n, unsigned int axis)
+  {
+    double along = 0.0;
+    for (unsigned int j = 0; j < 3; ++j)
+    {
+      along += n[j] * direction(j, axis);
+    }
+    return along;
+  }
   // The partial-volume match of surface vertex s, if its normal crosses the slices along the image's thick axis;
   // sample(index, value) reads the image at a continuous index.
   template <typename TSample>

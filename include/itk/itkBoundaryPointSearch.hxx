@@ -26,6 +26,7 @@
 #include "itkNumericTraits.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -232,11 +233,7 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     double along = 0.0;
     for (unsigned int i = 0; i < ImageType::ImageDimension; ++i)
     {
-      double c = 0.0;
-      for (unsigned int j = 0; j < 3; ++j)
-      {
-        c += n[j] * direction(j, i);
-      }
+      const double c = AlongAxis(direction, n, i);
       along += c * c * spacing[i] * spacing[i];
     }
     return along;
@@ -544,12 +541,8 @@ BoundaryPointSearch<TImage>::MatchAcrossSlabs(const Target & target, const std::
   const double              h = target.Image->GetSpacing()[axis];
   const IdentifierType      v = target.SurfaceVertices[s];
   const VectorType &        n = normals[v];
-  double                    along = 0.0;
-  for (unsigned int j = 0; j < 3; ++j)
-  {
-    along += n[j] * direction(j, axis);
-  }
-  const double c = std::abs(along);
+  const double              along = AlongAxis(direction, n, axis);
+  const double              c = std::abs(along);
   if (!(c >= m_SlabMinimumCosine))
   {
     return;
@@ -567,11 +560,8 @@ BoundaryPointSearch<TImage>::MatchAcrossSlabs(const Target & target, const std::
   // beyond's cross one half holds the surface between their centres, at top_j + h (1 - f_j - f_j+1); its height
   // is then read from the one slab it lies in, whose other part must be the tissue the levels say. Pairs nearest
   // the vertex first.
-  const bool above = vertexU >= 0.0;
-  for (const IndexValueType m : { above ? IndexValueType{ 0 } : IndexValueType{ -1 },
-                                  above ? IndexValueType{ -1 } : IndexValueType{ 0 },
-                                  above ? IndexValueType{ 1 } : IndexValueType{ -2 },
-                                  above ? IndexValueType{ -2 } : IndexValueType{ 1 } })
+  using Order = std::array<IndexValueType, 4>; // pair m: slabs k0 + m and k0 + m + 1, towards beyond
+  for (const IndexValueType m : vertexU >= 0.0 ? Order{ 0, -1, 1, -2 } : Order{ -1, 0, -2, 1 })
   {
     const IndexValueType kHere = k0 + sign * m, kBeyond = k0 + sign * (m + 1);
     double               here[3], beyond[3], valueHere = 0.0, valueBeyond = 0.0;
