@@ -297,26 +297,27 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 }
 
 // Only bright-blood MR (the cine MR of the users) meets issue 15's targets today. Black-blood MR with 10 mm
-// slices and 5 frames is here with what it reaches: EF 2.3 points low (ED within 1.3 %, ES 6.4 % large: the
-// apical cap does not contract), volumes within 6.4 %, 2.05 mm, 3 fits at their cap. Its base planes, read from the
+// slices and 5 frames is here with what it reaches: EF 2.5 points low (ED within 1.3 %, ES 6.7 % large: the
+// apical cap does not contract), volumes within 6.7 %, 2.13 mm (2.05 before the match flip damping, which slows
+// vertices whose through-plane matches flip within a slab), 3 fits at their cap. Its base planes, read from the
 // myocardium's partial volume, are within 1.3 mm of the exact base, so none jumps a slice (the sub-steps are
-// tested below, with planes snapped to the slices). Its cycle closure is 8.75 mm: the forward pass's fit of the
+// tested below, with planes snapped to the slices). Its cycle closure is 8.78 mm: the forward pass's fit of the
 // last frame, whose cavity grows by 42 % in one frame, turns the model by 7-8 mm round its axis and ends 17 %
 // small (the blended result, 4/5 from the backward pass there, is within the volume bound). SPECT (8 frames, 4.5 mm
 // voxels, 20 % shading): EF within 0.3 point and 0.46 mm (a tenth of a voxel), but the volumes 1.8-8.5 % small
 // (a wall a tenth of a voxel too far in over the whole endocardium), the closure 5.5 mm, 3 fits at their cap. Before
 // the initialiser stopped dividing dark blood by its in-plane shading, the ED fit was 16 % large and its
 // myocardium 39 % small.
-// Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.076 (segment 6), Ecc 0.059, Ell 0.075 (the apical
+// Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.070, Ecc 0.059, Ell 0.074 (the apical
 // cap, segment 17, whose material slides along walls that barely move), on black-blood 0.17, 0.12, 0.21: bounds
 // just above; on SPECT 0.15, 0.10, 0.08. The bFFE Err bound holds for this noise draw: over 8 draws the worst Err is
 // 0.065-0.138, Ecc and Ell stay within theirs (doc/CardiacMotionAnalysis-measurements.md). Most of the systematic part
 // is sliding along the walls that the image does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below).
 // Fits at their cap: bFFE none, black-blood 3, SPECT 3.
 // Black blood again with the apical cap placed by the slices' partial volume (CardiacMotionAnalyzer::
-// SlabPartialVolume, off by default): EF 53.3 %, volumes within 4.5 %, 0.72 mm; its apical cap's strain is further
-// off (segment 17 Ell 0.17 against the exact -0.11: the tip is held where it is, the epicardial apex below the
-// stack is not seen).
+// SlabPartialVolume, off by default): EF 53.2 %, volumes within 4.5 %, 0.78 mm, at most 4 fits at their cap (3
+// before the match flip damping); its apical cap's strain is further off (segment 17 Ell 0.17 against the exact -0.11:
+// the tip is held where it is, the epicardial apex below the stack is not seen).
 INSTANTIATE_TEST_SUITE_P(
   Modalities, CardiacMotionAnalyzerOnThePhantom,
   // Per case: EF, volume, distance, strain (Err, Ecc, Ell), myocardium, closure, sub-steps, fits at cap, section.
@@ -334,7 +335,7 @@ INSTANTIATE_TEST_SUITE_P(
     PhantomCase{ dbm_registration::Modality::BlackBlood,
                  3.0,
                  0.07,
-                 1.75,
+                 1.8,
                  { 0.20, 0.14, 0.22 },
                  0.09,
                  8.0,
@@ -350,7 +351,7 @@ INSTANTIATE_TEST_SUITE_P(
                  0.05,
                  8.0,
                  false,
-                 3,
+                 4,
                  0.07,
                  true }),
   ::testing::PrintToStringParamName());
@@ -801,11 +802,13 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
   {
     const char * name;
     double       volume, ef, distance;
+    unsigned int capped; // fits that may stop at their cap, of 40
   };
   // With the defaults (slices' intensities evened out, apex held, matches that do not cross the wall) SCD0000201
   // meets the issue's targets: EDV +1.3 %, ESV +2.0 %, EF 0.5 points low, 2.48 / 2.16 mm. The first patient's
   // cavity is 20-24 % small (3.2 mm from the contours: trabeculae the experts leave in the cavity), EF 3.0 high.
-  for (const Bound & bound : { Bound{ "SCD0000101", 0.26, 4.0, 3.5 }, Bound{ "SCD0000201", 0.10, 5.0, 2.5 } })
+  // Without the match flip damping 11 and 17 fits stopped at their cap; with it 4 and 9 (still creeping).
+  for (const Bound & bound : { Bound{ "SCD0000101", 0.26, 4.0, 3.5, 6 }, Bound{ "SCD0000201", 0.10, 5.0, 2.5, 12 } })
   {
     const auto patient = dbm_sunnybrook::Load(bound.name);
     auto       analyzer = AnalyzerType::New();
@@ -832,7 +835,8 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
               << "); contour distance " << dED << " mm at ED, " << dES << " mm at ES; closed-cavity EF "
               << 100 * analyzer->GetSummary().Closed.EjectionFraction << " %, ED/ES frames "
               << analyzer->GetSummary().Closed.EndDiastolicFrame << "/"
-              << analyzer->GetSummary().Closed.EndSystolicFrame << std::endl;
+              << analyzer->GetSummary().Closed.EndSystolicFrame << "; fits at their cap "
+              << analyzer->GetModifiableTracker()->GetFramesAtIterationCap().size() << std::endl;
     // Slice by slice (printed: where the cavity differs from the experts'), the fitted section against the area
     // the expert's polygon encloses.
     for (const auto & contour : patient.Endocardium)
@@ -848,6 +852,7 @@ TEST(CardiacMotionAnalyzer, MeasuresTheSunnybrookPatientsAsTheExpertsDo)
     EXPECT_NEAR(ef, patient.EjectionFraction, bound.ef) << bound.name;
     EXPECT_LT(dED, bound.distance) << bound.name;
     EXPECT_LT(dES, bound.distance) << bound.name;
+    EXPECT_LE(analyzer->GetModifiableTracker()->GetFramesAtIterationCap().size(), bound.capped) << bound.name;
     // Every vertex stays within half a slice of the imaged slab (the base is held at the basal slice).
     const auto   size = patient.Sequence->GetLargestPossibleRegion().GetSize();
     const double h = patient.Sequence->GetSpacing()[2];

@@ -360,21 +360,50 @@ TEST(TensorMassDeformableMeshFilter, PreconditioningMakesConvergenceIndependentO
   EXPECT_LT(static_cast<double>(std::max(iterations[0], iterations[1])), 1.5 * std::min(iterations[0], iterations[1]));
 }
 
+namespace
+{
+// A phantom frame and the generic model registered to it (affine, from a pose 10 degrees and 5 mm off); Fit sets
+// up a filter that fits that model to the frame with the modality's boundary criteria.
+struct Registered
+{
+  SourceType::Pointer                    Frame;
+  itk::LeftVentricleModelSource::Pointer Source;
+  RegistrationType::Pointer              Registration;
+  const itk::CardiacPhantom *            Phantom{ nullptr };
+};
+Registered
+AfterTheAffine(Modality modality)
+{
+  Registered r;
+  r.Frame = Frame(modality);
+  r.Source = itk::LeftVentricleModelSource::New();
+  r.Source->Update();
+  r.Phantom = r.Frame->GetModifiablePhantom();
+  r.Registration = Register(
+    r.Source->GetOutput(), r.Frame->GetOutput(), modality, StartPose(r.Source->GetOutput(), r.Phantom, 10.0, 5.0, 1.0));
+  return r;
+}
+FilterType::Pointer
+Fit(const Registered & r, Modality modality, double poisson)
+{
+  auto filter = FilterType::New();
+  filter->SetInput(r.Registration->GetOutput());
+  filter->SetImage(r.Frame->GetOutput());
+  filter->SetMaterials({ FilterType::Material::Isotropic(1.0, poisson) });
+  Configure(filter->GetModifiableBoundarySearch(), modality, modality == Modality::SPECT ? 12.0 : 8.0);
+  return filter;
+}
+} // namespace
+
 TEST(TensorMassDeformableMeshFilter, FitsThePhantomAfterTheAffineRegistration)
 {
   for (const Modality modality : { Modality::BrightBlood, Modality::BlackBlood, Modality::SPECT })
   {
-    auto frame = Frame(modality);
-    auto source = itk::LeftVentricleModelSource::New();
-    source->Update();
-    const itk::CardiacPhantom * phantom = frame->GetModifiablePhantom();
-    auto                        registration = Register(
-      source->GetOutput(), frame->GetOutput(), modality, StartPose(source->GetOutput(), phantom, 10.0, 5.0, 1.0));
-    auto filter = FilterType::New();
-    filter->SetInput(registration->GetOutput());
-    filter->SetImage(frame->GetOutput());
-    filter->SetMaterials({ FilterType::Material::Isotropic(1.0, 0.3) });
-    Configure(filter->GetModifiableBoundarySearch(), modality, modality == Modality::SPECT ? 12.0 : 8.0);
+    const auto                  r = AfterTheAffine(modality);
+    const itk::CardiacPhantom * phantom = r.Phantom;
+    const auto &                frame = r.Frame;
+    const auto &                registration = r.Registration;
+    auto                        filter = Fit(r, modality, 0.3);
     filter->SetExternalWeight(0.03);
     filter->SetDamping(1.0);
     filter->SetMaximumNumberOfIterations(400);
@@ -391,6 +420,52 @@ TEST(TensorMassDeformableMeshFilter, FitsThePhantomAfterTheAffineRegistration)
     EXPECT_LT(after, frame->GetSpacing()[0]);
     EXPECT_NEAR(volume / exact, 1.0, 0.05);
   }
+}
+
+// The match flip damping slows only the vertices whose match jumps across them, and leaves the fit as near the true
+// surfaces: on the phantom frames, stopped at 400 steps (flips count from step 200, once the extent is final), a few
+// vertices are slowed, at most 1 % of the surface; a fit in which no match flips is the same to the last bit.
+TEST(TensorMassDeformableMeshFilter, MatchFlipDampingSlowsOnlyTheVerticesWhoseMatchFlips)
+{
+  itk::SizeValueType slowed = 0;
+  for (const Modality modality : { Modality::BrightBlood, Modality::BlackBlood, Modality::SPECT })
+  {
+    const auto          r = AfterTheAffine(modality);
+    FilterType::Pointer fits[2];
+    for (const bool damping : { false, true })
+    {
+      auto filter = Fit(r, modality, 0.45);
+      // The analyzer's dynamics.
+      filter->SetExternalWeight(0.2);
+      filter->SetDamping(0.1);
+      filter->VelocityQuenchOn();
+      filter->SetConvergenceWindow(10);
+      filter->SetNumberOfRestShapeUpdates(2);
+      filter->SetMaximumNumberOfIterations(400);
+      filter->SetMatchFlipDamping(damping);
+      filter->Update();
+      fits[damping] = filter;
+    }
+    const auto   surface = itk::TetrahedralMeshTopology(r.Source->GetOutput()).GetSurfaceVertices().size();
+    const double off = MeanSurfaceDistance(fits[0]->GetOutput(), r.Phantom, 0.0);
+    const double on = MeanSurfaceDistance(fits[1]->GetOutput(), r.Phantom, 0.0);
+    std::cout << "modality " << static_cast<int>(modality) << ": " << fits[1]->GetNumberOfMatchFlips()
+              << " match flips at " << fits[1]->GetNumberOfVerticesSlowed() << " of " << surface
+              << " surface vertices; mean surface distance " << off << " mm without, " << on << " mm with" << std::endl;
+    EXPECT_EQ(fits[0]->GetNumberOfMatchFlips(), 0u);
+    EXPECT_LE(fits[1]->GetNumberOfVerticesSlowed(), surface / 100);
+    EXPECT_EQ(fits[1]->GetNumberOfMatchFlips() > 0, fits[1]->GetNumberOfVerticesSlowed() > 0);
+    EXPECT_NEAR(on, off, 0.01);
+    slowed += fits[1]->GetNumberOfVerticesSlowed();
+    if (fits[1]->GetNumberOfMatchFlips() == 0)
+    {
+      for (itk::IdentifierType v = 0; v < fits[0]->GetOutput()->GetNumberOfPoints(); ++v)
+      {
+        ASSERT_EQ(fits[0]->GetOutput()->GetPoint(v), fits[1]->GetOutput()->GetPoint(v)) << "vertex " << v;
+      }
+    }
+  }
+  EXPECT_GT(slowed, 0u);
 }
 
 TEST(TensorMassDeformableMeshFilter, RegionsThatDoNotSeeTheImageGetNoForce)

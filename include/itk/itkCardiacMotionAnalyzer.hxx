@@ -127,6 +127,9 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   deform->SetDamping(0.1);
   deform->VelocityQuenchOn();
   deform->SetConvergenceWindow(10);
+  // Vertices whose match flips across them run limit cycles that kept 11 and 17 of the Sunnybrook patients' 40
+  // fits from converging; slowed at each flip they settle (4 and 9 left at the cap, still creeping).
+  deform->MatchFlipDampingOn();
   // Two rest-shape updates close what elasticity holds back from the previous frame (the systolic lag: on the
   // phantom the end-systolic volume is 2.9 % too large without them, 0.5 % with); the cap leaves room for them.
   deform->SetMaximumNumberOfIterations(1000);

@@ -79,7 +79,8 @@ operator<<(std::ostream & out, const TensorMassDeformableMeshFilterEnums::Solver
  * falls below ConvergenceTolerance (mm), not within 3 steps of a start from rest, and the largest below
  * MaximumMotionTolerance if set (a few vertices whose match flips between two edges keep moving, so the mean
  * is the robust criterion), or after MaximumNumberOfIterations; VelocityQuench (off by default) restarts from
- * rest a step that moves against the net force; IterationEvent after every step, and the loop
+ * rest a step that moves against the net force; MatchFlipDamping (off by default) slows a vertex whose match
+ * keeps jumping from one side of it to the other; IterationEvent after every step, and the loop
  * honours AbortGenerateData. The stable step is 2 / sqrt(lambda_max) of the preconditioned (or mass-scaled)
  * stiffness plus the bound of the external springs; TimeStep 0 (default) takes half of it. It never returns an
  * inverted or non-finite model: the vertices of a tetrahedron that a step would shrink below a tenth of its rest
@@ -249,6 +250,17 @@ public:
   itkSetMacro(VelocityQuench, bool);
   itkGetConstMacro(VelocityQuench, bool);
   itkBooleanMacro(VelocityQuench);
+  /** Beyond the paper (default off): once the search extent has shrunk to its final scale, a vertex whose match
+   * flips, to the other side of the vertex and onto a boundary point farther from the last one than the image's
+   * smallest spacing (a pixel), has its mobility (the acceleration its forces give it) halved for the rest of the run:
+   * the sign-change rule of Rprop (Riedmiller and Braun 1993), per vertex. On a real heart a vertex between two
+   * edges, each of which it only sees from the far side of a switching point (its normal tilts as it moves), runs a
+   * limit cycle across that point, 1-2 mm in 8 steps, and keeps a settled shape from converging; halved at each
+   * flip, it comes to rest at the switching point, around which the cycle was centred. Statics are unchanged (the
+   * mass does not enter them), and a vertex that overshoots a fixed edge does not count (its match stays put). */
+  itkSetMacro(MatchFlipDamping, bool);
+  itkGetConstMacro(MatchFlipDamping, bool);
+  itkBooleanMacro(MatchFlipDamping);
   /** Also required for convergence: the largest vertex motion in a step below this (mm; default 0 = unused). */
   itkSetMacro(MaximumMotionTolerance, double);
   itkGetConstMacro(MaximumMotionTolerance, double);
@@ -264,6 +276,9 @@ public:
   itkGetConstMacro(RestShapeUpdatesDone, unsigned int);
   /** Steps of the last run that the VelocityQuench restarted from rest. */
   itkGetConstMacro(NumberOfQuenches, unsigned int);
+  /** Mobility halvings of the last run (MatchFlipDamping), and the vertices they slowed. */
+  itkGetConstMacro(NumberOfMatchFlips, SizeValueType);
+  itkGetConstMacro(NumberOfVerticesSlowed, SizeValueType);
   /** Re-run the boundary search every this many steps (default 1). */
   itkSetMacro(SearchInterval, unsigned int);
   itkGetConstMacro(SearchInterval, unsigned int);
@@ -321,6 +336,9 @@ private:
     bool                                            ImageForces{ false };
     std::vector<Vector3>                            FixedForces; // the fixed external forces, if given
     typename SearchType::Target                     Search;      // bound when ImageForces
+    std::vector<double>                             Mobility;    // per vertex: 1, halved at each flip of its match
+    std::vector<double>  LastMatchDistance; // per surface vertex, signed along its normal; NaN: no match
+    std::vector<Vector3> LastMatchPoint;
   };
   /** Checks the inputs, assembles the stiffness at the rest shape, and sets the start positions. */
   void
@@ -328,9 +346,10 @@ private:
   /** Stiffness blocks and their diagonal inverses at the current rest shape. */
   void
   AssembleAtRest(Problem & problem) const;
-  /** External forces at the current positions (fixed ones, or from the boundary search at this iteration). */
+  /** External forces at the current positions (fixed ones, or from the boundary search at this iteration); with
+   * MatchFlipDamping, the mobility of the vertices whose match flipped is halved. */
   void
-  ComputeExternalForces(const Problem & problem, unsigned int iteration, std::vector<Vector3> & forces);
+  ComputeExternalForces(Problem & problem, unsigned int iteration, std::vector<Vector3> & forces);
   /** Per-vertex inverse "mass" of the explicit scheme: the lumped mass, or preconditioned K_vv^-1. */
   std::vector<Matrix3>
   ComputeInverseMass(const Problem & problem) const;
@@ -370,6 +389,7 @@ private:
   double                            m_MaximumMotionTolerance{ 0.0 };
   unsigned int                      m_ConvergenceWindow{ 1 };
   bool                              m_VelocityQuench{ false };
+  bool                              m_MatchFlipDamping{ false };
   unsigned int                      m_SearchInterval{ 1 };
   bool                              m_HasBasePlane{ false };
   ModelType::PointType              m_BasePlanePoint;
@@ -387,6 +407,8 @@ private:
   bool                              m_ReachedIterationLimit{ false };
   unsigned int                      m_NumberOfBacktrackedSteps{ 0 };
   unsigned int                      m_NumberOfQuenches{ 0 };
+  SizeValueType                     m_NumberOfMatchFlips{ 0 };
+  SizeValueType                     m_NumberOfVerticesSlowed{ 0 };
   double                            m_LastMaximumMotion{ 0.0 };
   double                            m_LastMeanMotion{ 0.0 };
   SizeValueType                     m_NumberOfMatches{ 0 };

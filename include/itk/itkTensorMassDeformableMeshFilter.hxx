@@ -230,7 +230,7 @@ TensorMassDeformableMeshFilter<TImage>::AssembleAtRest(Problem & problem) const
 
 template <typename TImage>
 void
-TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(const Problem & problem, unsigned int iteration,
+TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem, unsigned int iteration,
                                                               std::vector<Vector3> & forces)
 {
   const SizeValueType n = problem.X.size();
@@ -281,10 +281,16 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(const Problem & pr
   const auto & regions = problem.Search.VertexRegion;
   m_NumberOfMatches = 0;
   m_MeanMatchDistance = 0.0;
+  // Flips count once the extent is final: while it shrinks, matches move because the extent does. A match that
+  // moves by less than a pixel (the image's smallest spacing) may be the same edge, overshot.
+  const bool   countFlips = m_MatchFlipDamping && progress >= 1.0;
+  const auto & spacing = this->GetImage()->GetSpacing();
+  const double pixel = std::min({ spacing[0], spacing[1], spacing[2] });
   for (SizeValueType s = 0; s < surface.size(); ++s)
   {
     if (!matches[s].Found)
     {
+      problem.LastMatchDistance[s] = std::numeric_limits<double>::quiet_NaN();
       continue;
     }
     ++m_NumberOfMatches;
@@ -297,6 +303,17 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(const Problem & pr
     }
     const IdentifierType v = surface[s];
     const Vector3        normal(normals[v][0], normals[v][1], normals[v][2]);
+    const Vector3        point = problem.X[v] + matches[s].Distance * normal;
+    // NaN (no match before) compares false.
+    if (countFlips && matches[s].Distance * problem.LastMatchDistance[s] < 0.0 &&
+        (point - problem.LastMatchPoint[s]).norm() > pixel)
+    {
+      m_NumberOfVerticesSlowed += problem.Mobility[v] == 1.0;
+      problem.Mobility[v] *= 0.5;
+      ++m_NumberOfMatchFlips;
+    }
+    problem.LastMatchDistance[s] = matches[s].Distance;
+    problem.LastMatchPoint[s] = point;
     // The vertex's stiffness along its normal: preconditioned, the force is a spring of stiffness weight.
     const double stiffness = 1.0 / normal.dot(problem.InverseDiagonal[v] * normal);
     forces[v] += weight * stiffness * matches[s].Distance * normal;
@@ -481,7 +498,8 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     const auto advance = [&](SizeValueType v, const Vector3 & before) -> Vector3 {
       return problem.Fixed[v]
                ? Vector3(Vector3::Zero())
-               : Vector3((before + dt * (inverseMass[v] * (internal[v] + forces[v]))) / (1.0 + m_Damping * dt));
+               : Vector3((before + dt * problem.Mobility[v] * (inverseMass[v] * (internal[v] + forces[v]))) /
+                         (1.0 + m_Damping * dt));
     };
     for (SizeValueType v = 0; v < n; ++v)
     {
@@ -688,15 +706,20 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   m_NumberOfIterations = 0;
   m_NumberOfBacktrackedSteps = 0;
   m_NumberOfQuenches = 0;
+  m_NumberOfMatchFlips = 0;
+  m_NumberOfVerticesSlowed = 0;
   m_RestShapeUpdatesDone = 0;
   m_ReachedIterationLimit = false;
   m_NumberOfMatches = 0;
   m_MeanMatchDistance = 0.0;
   Problem problem;
   this->Prepare(input, problem);
+  problem.Mobility.assign(problem.X.size(), 1.0);
   if (problem.ImageForces)
   {
     problem.Search = m_BoundarySearch->Bind(this->GetImage(), input, problem.Topology);
+    problem.LastMatchDistance.assign(problem.Search.SurfaceVertices.size(), std::numeric_limits<double>::quiet_NaN());
+    problem.LastMatchPoint.assign(problem.Search.SurfaceVertices.size(), Vector3::Zero());
     // The search runs on this filter's threader, with its number of work units.
     this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   }
@@ -732,8 +755,8 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "MaximumNumberOfIterations: " << m_MaximumNumberOfIterations
      << ", ConvergenceTolerance: " << m_ConvergenceTolerance << ", MaximumMotionTolerance: " << m_MaximumMotionTolerance
      << ", ConvergenceWindow: " << m_ConvergenceWindow << ", VelocityQuench: " << m_VelocityQuench
-     << ", SearchInterval: " << m_SearchInterval << ", NumberOfRestShapeUpdates: " << m_NumberOfRestShapeUpdates
-     << std::endl;
+     << ", MatchFlipDamping: " << m_MatchFlipDamping << ", SearchInterval: " << m_SearchInterval
+     << ", NumberOfRestShapeUpdates: " << m_NumberOfRestShapeUpdates << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
      << m_BasePlaneNormal << ", weight " << m_BasePlaneWeight << ")" << std::endl;
   os << indent << "ApexPlane: " << (m_HasApexPlane ? "set" : "none") << " (point " << m_ApexPlanePoint << ", normal "
@@ -744,7 +767,8 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << ", fixed forces: " << m_FixedForces.size() << std::endl;
   os << indent << "Last run: " << m_NumberOfIterations << " steps (stable step " << m_StableTimeStep << ", Courant "
      << m_CourantTimeStep << "), " << m_NumberOfBacktrackedSteps << " backtracked, " << m_NumberOfQuenches
-     << " quenched" << std::endl;
+     << " quenched, " << m_NumberOfMatchFlips << " match flips (" << m_NumberOfVerticesSlowed << " vertices slowed)"
+     << std::endl;
   m_BoundarySearch->Print(os, indent.GetNextIndent());
 }
 } // namespace itk
