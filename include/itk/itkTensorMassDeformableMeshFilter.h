@@ -337,8 +337,7 @@ private:
     std::vector<Vector3>                            FixedForces; // the fixed external forces, if given
     typename SearchType::Target                     Search;      // bound when ImageForces
     std::vector<double>                             Mobility;    // per vertex: 1, halved at each flip of its match
-    std::vector<double>  LastMatchDistance; // per surface vertex, signed along its normal; NaN: no match
-    std::vector<Vector3> LastMatchPoint;
+    std::vector<typename SearchType::Match>         LastMatches; // of the last search, per surface vertex
   };
   /** Checks the inputs, assembles the stiffness at the rest shape, and sets the start positions. */
   void

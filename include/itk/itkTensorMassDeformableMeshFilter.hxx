@@ -275,8 +275,7 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
     positions[v] = ModelType::PointType(problem.X[v].data());
   }
   const auto normals = problem.Topology.ComputeVertexNormals(positions);
-  const auto matches =
-    m_BoundarySearch->Search(problem.Search, positions, normals, extentScale, this->GetMultiThreader());
+  auto matches = m_BoundarySearch->Search(problem.Search, positions, normals, extentScale, this->GetMultiThreader());
   const auto & surface = problem.Search.SurfaceVertices;
   const auto & regions = problem.Search.VertexRegion;
   m_NumberOfMatches = 0;
@@ -290,7 +289,6 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
   {
     if (!matches[s].Found)
     {
-      problem.LastMatchDistance[s] = std::numeric_limits<double>::quiet_NaN();
       continue;
     }
     ++m_NumberOfMatches;
@@ -303,17 +301,13 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
     }
     const IdentifierType v = surface[s];
     const Vector3        normal(normals[v][0], normals[v][1], normals[v][2]);
-    const Vector3        point = problem.X[v] + matches[s].Distance * normal;
-    // NaN (no match before) compares false.
-    if (countFlips && matches[s].Distance * problem.LastMatchDistance[s] < 0.0 &&
-        (point - problem.LastMatchPoint[s]).norm() > pixel)
+    const auto &         last = problem.LastMatches[s];
+    if (countFlips && last.Found && matches[s].Distance * last.Distance < 0.0 &&
+        matches[s].Point.EuclideanDistanceTo(last.Point) > pixel)
     {
-      m_NumberOfVerticesSlowed += problem.Mobility[v] == 1.0;
       problem.Mobility[v] *= 0.5;
       ++m_NumberOfMatchFlips;
     }
-    problem.LastMatchDistance[s] = matches[s].Distance;
-    problem.LastMatchPoint[s] = point;
     // The vertex's stiffness along its normal: preconditioned, the force is a spring of stiffness weight.
     const double stiffness = 1.0 / normal.dot(problem.InverseDiagonal[v] * normal);
     forces[v] += weight * stiffness * matches[s].Distance * normal;
@@ -322,6 +316,7 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
   {
     m_MeanMatchDistance /= m_NumberOfMatches;
   }
+  problem.LastMatches = std::move(matches);
 }
 
 template <typename TImage>
@@ -707,7 +702,6 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   m_NumberOfBacktrackedSteps = 0;
   m_NumberOfQuenches = 0;
   m_NumberOfMatchFlips = 0;
-  m_NumberOfVerticesSlowed = 0;
   m_RestShapeUpdatesDone = 0;
   m_ReachedIterationLimit = false;
   m_NumberOfMatches = 0;
@@ -718,8 +712,7 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   if (problem.ImageForces)
   {
     problem.Search = m_BoundarySearch->Bind(this->GetImage(), input, problem.Topology);
-    problem.LastMatchDistance.assign(problem.Search.SurfaceVertices.size(), std::numeric_limits<double>::quiet_NaN());
-    problem.LastMatchPoint.assign(problem.Search.SurfaceVertices.size(), Vector3::Zero());
+    problem.LastMatches.assign(problem.Search.SurfaceVertices.size(), typename SearchType::Match{});
     // The search runs on this filter's threader, with its number of work units.
     this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   }
@@ -731,6 +724,8 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   {
     this->Integrate(problem);
   }
+  m_NumberOfVerticesSlowed =
+    std::count_if(problem.Mobility.begin(), problem.Mobility.end(), [](double m) { return m < 1.0; });
   this->WriteOutput(input, problem);
 }
 
