@@ -222,25 +222,35 @@ TEST(BoundaryPointSearch, FindsAKnownStepAlongTheNormals)
             std::string::npos);
 }
 
-TEST(BoundaryPointSearch, DropsAMatchItsNeighboursDoNotSee)
+namespace
 {
-  // The cube model in a step at |x|_inf = 18 mm, except for a pocket (6 x 6 mm across) in front of the face vertex
-  // (15, 5, 5), where the step lies at x = 24: that vertex's profile sees a lone edge 6 mm beyond the one its
-  // neighbours see (all their matches lie on the plane x = 18), on a 1 mm grid.
-  auto                               model = CubeModel(3);
-  const auto                         image = GridImage([](const ImageType::PointType & p) {
+// The cube model (CubeModel(3)) in a step at |x|_inf = 18 mm, except for a pocket (6 x 6 mm across) in front of the
+// face vertex (15, 5, 5), where the step lies at x = 24: that vertex's profile sees a lone edge 6 mm beyond the one
+// its neighbours see (all their matches lie on the plane x = 18), on a 1 mm grid.
+struct PocketCube
+{
+  ModelType::Pointer                  Model = CubeModel(3);
+  ImageType::Pointer                  Image = GridImage([](const ImageType::PointType & p) {
     const double r = std::max({ std::abs(p[0]), std::abs(p[1]), std::abs(p[2]) });
     const bool   pocket = p[0] > 0.0 && std::abs(p[1] - 5.0) < 3.0 && std::abs(p[2] - 5.0) < 3.0;
     return 100.0 + 700.0 * Step(r - (pocket ? 24.0 : 18.0));
   });
-  const itk::TetrahedralMeshTopology topology(model);
-  const auto                         rest = itk::TetrahedralMeshTopology::GetPositions(model);
-  const auto                         normals = topology.ComputeVertexNormals(rest);
-  auto                               search = SearchType::New();
-  auto                               p = RisingEdge(10.0);
+  itk::TetrahedralMeshTopology        Topology{ Model };
+  std::vector<ModelType::PointType>   Rest = itk::TetrahedralMeshTopology::GetPositions(Model);
+  std::vector<SearchType::VectorType> Normals = Topology.ComputeVertexNormals(Rest);
+};
+} // namespace
+
+TEST(BoundaryPointSearch, DropsAMatchItsNeighboursDoNotSee)
+{
+  const PocketCube cube;
+  const auto &     rest = cube.Rest;
+  const auto &     normals = cube.Normals;
+  auto             search = SearchType::New();
+  auto             p = RisingEdge(10.0);
   EXPECT_EQ(p.NeighbourhoodTolerance, 0.0); // off by default
   search->SetSurfaceParameters(Surface::Epicardium, p);
-  const auto target = search->Bind(image, model, topology);
+  const auto target = search->Bind(cube.Image, cube.Model, cube.Topology);
   const auto isVertex = [&](itk::IdentifierType v, double x, double y, double z) {
     return rest[v].EuclideanDistanceTo(ModelType::PointType(std::array<double, 3>{ { x, y, z } }.data())) < 1e-9;
   };
@@ -298,6 +308,97 @@ TEST(BoundaryPointSearch, DropsAMatchItsNeighboursDoNotSee)
       .find("neighbourhood tolerance inf of the itk::BoundaryPointSearchEnums::SurfaceClass::Epicardium must be "
             "non-negative and finite"),
     std::string::npos);
+}
+
+// Search() in two parts (SearchVertices, CheckNeighbourhoods) for a caller that keeps matches: the vertices not asked
+// for keep what they held, the others get what Search() finds before its neighbourhood check, and the check then
+// gives Search()'s result; a match within a smaller extent is what that smaller search finds.
+TEST(BoundaryPointSearch, SearchesTheVerticesAskedForAndKeepsTheOthers)
+{
+  // With a tolerance of 3 spacings the neighbourhood check drops the pocket vertex's match.
+  const PocketCube cube;
+  auto             search = SearchType::New();
+  auto             p = RisingEdge(10.0);
+  p.NeighbourhoodTolerance = 3.0;
+  search->SetSurfaceParameters(Surface::Epicardium, p);
+  const auto   target = search->Bind(cube.Image, cube.Model, cube.Topology);
+  const auto & rest = cube.Rest;
+  const auto & normals = cube.Normals;
+  const auto   size = target.SurfaceVertices.size();
+  const auto   all = search->Search(target, rest, normals);
+  // Every vertex, without the check: the pocket vertex keeps its match there.
+  std::vector<SearchType::Match> raw(size);
+  search->SearchVertices(target, rest, normals, 1.0, std::vector<char>(size, 1), raw);
+  unsigned int pocket = 0, found = 0;
+  for (itk::SizeValueType s = 0; s < size; ++s)
+  {
+    found += raw[s].Found;
+    const auto & x = rest[target.SurfaceVertices[s]];
+    if (std::abs(x[0] - 15.0) < 1e-9 && std::abs(x[1] - 5.0) < 1e-9 && std::abs(x[2] - 5.0) < 1e-9)
+    {
+      ++pocket;
+      EXPECT_TRUE(raw[s].Found);
+      EXPECT_NEAR(raw[s].Distance, 9.0, 0.05);
+      EXPECT_FALSE(all[s].Found);
+    }
+    if (all[s].Found)
+    {
+      ASSERT_TRUE(raw[s].Found) << "surface vertex " << s;
+      EXPECT_EQ(raw[s].Distance, all[s].Distance) << "surface vertex " << s;
+      EXPECT_EQ(raw[s].Point, all[s].Point) << "surface vertex " << s;
+    }
+  }
+  EXPECT_EQ(pocket, 1u);
+  EXPECT_GT(found, size / 4);
+  auto checked = raw;
+  search->CheckNeighbourhoods(target, normals, checked);
+  for (itk::SizeValueType s = 0; s < size; ++s)
+  {
+    EXPECT_EQ(checked[s].Found, all[s].Found) << "surface vertex " << s;
+  }
+  // Every other vertex asked for; the rest keep a match they were given.
+  SearchType::Match given;
+  given.Found = true;
+  given.Distance = -123.0;
+  std::vector<SearchType::Match> some(size, given);
+  std::vector<char>              which(size, 0);
+  for (itk::SizeValueType s = 0; s < size; s += 2)
+  {
+    which[s] = 1;
+  }
+  search->SearchVertices(target, rest, normals, 1.0, which, some);
+  for (itk::SizeValueType s = 0; s < size; ++s)
+  {
+    EXPECT_EQ(some[s].Found, which[s] ? raw[s].Found : true) << "surface vertex " << s;
+    EXPECT_EQ(some[s].Distance, which[s] ? raw[s].Distance : -123.0) << "surface vertex " << s;
+  }
+  // The extent: the surface's 10 mm times the search's and the call's scales; a match within a smaller one is found
+  // by that smaller search too (the face vertices' matches lie 3 mm out).
+  search->SetExtentScale(2.0);
+  EXPECT_EQ(search->GetExtent(target, 0, 0.25), 5.0);
+  search->SetExtentScale(1.0);
+  EXPECT_EQ(search->GetExtent(target, 0), 10.0);
+  const auto   nearer = search->Search(target, rest, normals, 0.35);
+  unsigned int faces = 0;
+  for (itk::SizeValueType s = 0; s < size; ++s)
+  {
+    if (raw[s].Found && std::abs(raw[s].Distance) <= search->GetExtent(target, s, 0.35) && all[s].Found)
+    {
+      ++faces;
+      ASSERT_TRUE(nearer[s].Found) << "surface vertex " << s;
+      EXPECT_NEAR(nearer[s].Distance, raw[s].Distance, 1e-9) << "surface vertex " << s;
+    }
+  }
+  EXPECT_GE(faces, 6u * 4u - 1u); // every face vertex but the pocket's, whose match lies 9 mm out
+  EXPECT_NE(dbm_test::ExceptionText(
+              [&] { search->SearchVertices(target, rest, normals, 1.0, std::vector<char>(size - 1, 1), some); })
+              .find("which vertices to search (" + std::to_string(size - 1) + ") and the matches (" +
+                    std::to_string(size) + ") must have one entry per surface vertex (" + std::to_string(size) + ")"),
+            std::string::npos);
+  EXPECT_NE(dbm_test::ExceptionText([&] {
+              search->CheckNeighbourhoods(SearchType::Target(), normals, checked);
+            }).find("the search target has no image"),
+            std::string::npos);
 }
 
 TEST(BoundaryPointSearch, MatchesDoNotCrossTheWall)

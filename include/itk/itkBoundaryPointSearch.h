@@ -235,6 +235,23 @@ public:
   Search(const Target & target, const std::vector<PointType> & positions, const std::vector<VectorType> & normals,
          double extentScale = 1.0, MultiThreaderBase * threader = nullptr) const;
 
+  /** Search() in two parts, for a caller that keeps matches from one call to the next (TensorMassDeformableMeshFilter::
+   * SetMatchReuseDistance). SearchVertices searches the surface vertices s whose which[s] is set and writes their
+   * matches[s]; the other entries are left as they are. Both vectors have one entry per surface vertex. */
+  void
+  SearchVertices(const Target & target, const std::vector<PointType> & positions,
+                 const std::vector<VectorType> & normals, double extentScale, const std::vector<char> & which,
+                 std::vector<Match> & matches, MultiThreaderBase * threader = nullptr) const;
+  /** The neighbourhood check of Search() (SurfaceParameters::NeighbourhoodTolerance): drops the matches that lie too
+   * far from their neighbours'. */
+  void
+  CheckNeighbourhoods(const Target & target, const std::vector<VectorType> & normals,
+                      std::vector<Match> & matches) const;
+  /** How far a search of surface vertex s reaches on each side (mm) with the call's extentScale. A match found within
+   * it is the nearest candidate, so it is also what a search with a smaller extent that still holds it finds. */
+  double
+  GetExtent(const Target & target, SizeValueType s, double extentScale = 1.0) const;
+
   /** The largest weight a match of the target can have (surface and region weights of the surfaces and
    * regions that search): a bound for the stiffness of the external forces. */
   double
@@ -255,6 +272,18 @@ private:
     for (unsigned int j = 0; j < 3; ++j)
     {
       along += n[j] * direction(j, axis);
+    }
+    return along;
+  }
+  // The square of the image's sampling spacing along n, sum_i (n . d_i)^2 h_i^2.
+  static double
+  SquaredSpacingAlong(const ImageType * image, const VectorType & n)
+  {
+    double along = 0.0;
+    for (unsigned int i = 0; i < ImageType::ImageDimension; ++i)
+    {
+      const double c = AlongAxis(image->GetDirection(), n, i);
+      along += c * c * image->GetSpacing()[i] * image->GetSpacing()[i];
     }
     return along;
   }

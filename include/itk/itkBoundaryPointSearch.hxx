@@ -150,6 +150,45 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
                                     const std::vector<VectorType> & normals, double callExtentScale,
                                     MultiThreaderBase * threader) const -> std::vector<Match>
 {
+  std::vector<Match> matches(target.SurfaceVertices.size());
+  this->SearchVertices(target,
+                       positions,
+                       normals,
+                       callExtentScale,
+                       std::vector<char>(target.SurfaceVertices.size(), 1),
+                       matches,
+                       threader);
+  this->CheckNeighbourhoods(target, normals, matches);
+  return matches;
+}
+
+template <typename TImage>
+double
+BoundaryPointSearch<TImage>::GetExtent(const Target & target, SizeValueType s, double callExtentScale) const
+{
+  const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
+  double                    extentScale = m_ExtentScale * callExtentScale;
+  const auto                region = m_Regions.find(target.VertexRegion[s]);
+  if (region != m_Regions.end())
+  {
+    extentScale *= region->second.ExtentScale;
+  }
+  return p.Extent * extentScale;
+}
+
+template <typename TImage>
+void
+BoundaryPointSearch<TImage>::SearchVertices(const Target & target, const std::vector<PointType> & positions,
+                                            const std::vector<VectorType> & normals, double callExtentScale,
+                                            const std::vector<char> & which, std::vector<Match> & matches,
+                                            MultiThreaderBase * threader) const
+{
+  if (which.size() != target.SurfaceVertices.size() || matches.size() != target.SurfaceVertices.size())
+  {
+    itkExceptionMacro("which vertices to search (" << which.size() << ") and the matches (" << matches.size()
+                                                   << ") must have one entry per surface vertex ("
+                                                   << target.SurfaceVertices.size() << ")");
+  }
   if (!target.Image)
   {
     itkExceptionMacro("the search target has no image: make it with Bind()");
@@ -221,29 +260,18 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
   // How well the image resolves a profile along n: the sampling spacing along n is sqrt(sum_i (n . d_i)^2 h_i^2)
   // for the image axes d_i and spacings h_i; a match's variance grows with its square, so its weight is
   // (smallest spacing / spacing along n)^2: 1 in plane, about 0.02 across 10 mm slices of 1.4 mm pixels.
-  const auto & direction = target.Image->GetDirection();
   const auto & spacing = target.Image->GetSpacing();
   double       smallest = spacing[0];
   for (unsigned int i = 1; i < ImageType::ImageDimension; ++i)
   {
     smallest = std::min(smallest, static_cast<double>(spacing[i]));
   }
-  // The square of the image's sampling spacing along n, sum_i (n . d_i)^2 h_i^2.
-  const auto squaredSpacingAlong = [&](const VectorType & n) {
-    double along = 0.0;
-    for (unsigned int i = 0; i < ImageType::ImageDimension; ++i)
-    {
-      const double c = AlongAxis(direction, n, i);
-      along += c * c * spacing[i] * spacing[i];
-    }
-    return along;
-  };
   const auto resolution = [&](const VectorType & n) {
     if (!m_AnisotropyWeighting)
     {
       return 1.0;
     }
-    const double along = squaredSpacingAlong(n);
+    const double along = SquaredSpacingAlong(target.Image, n);
     return along > 0.0 ? smallest * smallest / along : 1.0;
   };
   // Trilinear interpolation straight from the buffer, with the arithmetic of ITK's LinearInterpolateImageFunction
@@ -315,18 +343,16 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
     std::vector<double> Raw, Profile;
     std::vector<char>   RawValid, ProfileValid;
   };
-  std::vector<Match> matches(target.SurfaceVertices.size());
-  const auto         search = [&](SizeValueType s, Scratch & scratch) {
+  const auto search = [&](SizeValueType s, Scratch & scratch) {
     const IdentifierType      v = target.SurfaceVertices[s];
     const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
-    double                    extentScale = m_ExtentScale * callExtentScale, weight = p.Weight;
+    double                    weight = p.Weight;
     const auto                region = m_Regions.find(target.VertexRegion[s]);
     if (region != m_Regions.end())
     {
-      extentScale *= region->second.ExtentScale;
       weight *= region->second.Weight;
     }
-    const double extent = p.Extent * extentScale;
+    const double extent = this->GetExtent(target, s, callExtentScale);
     if (!(extent > 0.0) || !(weight > 0.0) || normals[v].GetSquaredNorm() == 0.0)
     {
       return;
@@ -483,10 +509,25 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       Scratch scratch;
       for (SizeValueType s = b * total / blocks; s < (b + 1) * total / blocks; ++s)
       {
-        search(s, scratch);
+        if (which[s])
+        {
+          matches[s] = Match();
+          search(s, scratch);
+        }
       }
     },
     nullptr);
+}
+
+template <typename TImage>
+void
+BoundaryPointSearch<TImage>::CheckNeighbourhoods(const Target & target, const std::vector<VectorType> & normals,
+                                                 std::vector<Match> & matches) const
+{
+  if (!target.Image)
+  {
+    itkExceptionMacro("the search target has no image: make it with Bind()");
+  }
   if (target.Neighbours.size() == matches.size())
   {
     // Decided on the matches as found, then applied, so that the order of the vertices does not matter.
@@ -514,7 +555,7 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
         continue;
       }
       const VectorType & n = normals[target.SurfaceVertices[s]];
-      const double       tolerance = factor * std::sqrt(squaredSpacingAlong(n));
+      const double       tolerance = factor * std::sqrt(SquaredSpacingAlong(target.Image, n));
       lone[s] = std::abs((matches[s].Point.GetVectorFromOrigin() - mean / count) * n) > tolerance;
     }
     for (SizeValueType s = 0; s < matches.size(); ++s)
@@ -525,7 +566,6 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
       }
     }
   }
-  return matches;
 }
 
 template <typename TImage>
