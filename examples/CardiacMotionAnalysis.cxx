@@ -88,6 +88,9 @@ Usage(const char * name)
     << "  --slab-partial-volume  place the apical cap within its thick slice by the slice's partial volume\n"
     << "                     (CardiacMotionAnalyzer::SlabPartialVolume; off by default: it helped the\n"
     << "                     black-blood phantom and not the real bright-blood hearts, see the README)\n"
+    << "  --match-reuse-distance D  keep a vertex's match while its profile moves by at most D mm instead of\n"
+    << "                     searching again at every step: a third less tracking time at 0.05\n"
+    << "                     (CardiacMotionAnalyzer::MatchReuseDistance; default 0, see the README)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
     << "Phantom options (with --phantom): --ef F (default 0.55), --frames N, --noise none|gaussian|rician\n"
     << "  (default: rician for the MR presets, which are magnitude images; gaussian for spect, counts),\n"
@@ -129,7 +132,7 @@ main(int argc, char * argv[])
 {
   std::string input, outputDirectory, series, phantomPreset, noise;
   std::string modality;
-  double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0, neighbourhood = 0.0;
+  double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0, neighbourhood = 0.0, reuse = 0.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
   bool        figures = true, holdApex = true, normalizeSlices = true, slabPartialVolume = false;
   auto        subdivision = itk::LeftVentricleModelSource::SubdivisionType::Kuhn;
@@ -186,6 +189,8 @@ main(int argc, char * argv[])
       normalizeSlices = false;
     else if (option == "--slab-partial-volume")
       slabPartialVolume = true;
+    else if (option == "--match-reuse-distance")
+      reuse = dbm_example::ParseNumber(option, value(), 0.0, 10.0);
     else if (!option.empty() && option[0] == '-')
     {
       std::cerr << "unknown option " << option << " (see --help)\n";
@@ -292,6 +297,7 @@ main(int argc, char * argv[])
     analyzer->SetEpicardialNeighbourhoodTolerance(neighbourhood);
     analyzer->SetHoldApex(holdApex);
     analyzer->SetSlabPartialVolume(slabPartialVolume);
+    analyzer->SetMatchReuseDistance(reuse);
     analyzer->GetModifiableModelSource()->SetSubdivision(subdivision);
     analyzer->SetNormalizeSliceIntensities(normalizeSlices);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
@@ -412,6 +418,7 @@ main(int argc, char * argv[])
            << ", \"automatic\": false},\n"
            << "    \"slab_partial_volume\": {\"value\": " << (slabPartialVolume ? "true" : "false")
            << ", \"automatic\": false},\n"
+           << "    \"match_reuse_distance_mm\": {\"value\": " << reuse << ", \"automatic\": false},\n"
            << "    \"slice_intensity_scales\": {\"value\": " << list(analyzer->GetSliceIntensityScales())
            << ", \"automatic\": true},\n"
            << "    \"start_frame\": {\"value\": " << init->GetEndDiastolicFrame() << ", \"automatic\": true},\n"

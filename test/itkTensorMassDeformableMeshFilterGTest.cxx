@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace
 {
@@ -393,6 +394,20 @@ Fit(const Registered & r, Modality modality, double poisson)
   Configure(filter->GetModifiableBoundarySearch(), modality, modality == Modality::SPECT ? 12.0 : 8.0);
   return filter;
 }
+
+// The fit with the analyzer's dynamics (CardiacMotionAnalyzer::Initialize), stopped at 400 steps.
+FilterType::Pointer
+FitWithTheAnalyzersDynamics(const Registered & r, Modality modality)
+{
+  auto filter = Fit(r, modality, 0.45);
+  filter->SetExternalWeight(0.2);
+  filter->SetDamping(0.1);
+  filter->VelocityQuenchOn();
+  filter->SetConvergenceWindow(10);
+  filter->SetNumberOfRestShapeUpdates(2);
+  filter->SetMaximumNumberOfIterations(400);
+  return filter;
+}
 } // namespace
 
 TEST(TensorMassDeformableMeshFilter, FitsThePhantomAfterTheAffineRegistration)
@@ -434,14 +449,7 @@ TEST(TensorMassDeformableMeshFilter, MatchFlipDampingSlowsOnlyTheVerticesWhoseMa
     FilterType::Pointer fits[2];
     for (const bool damping : { false, true })
     {
-      auto filter = Fit(r, modality, 0.45);
-      // The analyzer's dynamics.
-      filter->SetExternalWeight(0.2);
-      filter->SetDamping(0.1);
-      filter->VelocityQuenchOn();
-      filter->SetConvergenceWindow(10);
-      filter->SetNumberOfRestShapeUpdates(2);
-      filter->SetMaximumNumberOfIterations(400);
+      auto filter = FitWithTheAnalyzersDynamics(r, modality);
       filter->SetMatchFlipDamping(damping);
       filter->Update();
       fits[damping] = filter;
@@ -466,6 +474,50 @@ TEST(TensorMassDeformableMeshFilter, MatchFlipDampingSlowsOnlyTheVerticesWhoseMa
     }
   }
   EXPECT_GT(slowed, 0u);
+}
+
+// Kept matches (MatchReuseDistance) leave the fit as near the true surfaces while fewer vertices are searched: on the
+// phantom frames with the analyzer's dynamics, stopped at 400 steps (every vertex searched again from step 200, once
+// the extent is final). Without the option every surface vertex is searched at every step.
+TEST(TensorMassDeformableMeshFilter, MatchReuseKeepsTheFitAndSearchesFewerVertices)
+{
+  for (const Modality modality : { Modality::BrightBlood, Modality::BlackBlood, Modality::SPECT })
+  {
+    const auto          r = AfterTheAffine(modality);
+    FilterType::Pointer fits[2];
+    for (const bool reuse : { false, true })
+    {
+      auto filter = FitWithTheAnalyzersDynamics(r, modality);
+      filter->SetMatchReuseDistance(reuse ? 0.05 : 0.0);
+      filter->Update();
+      fits[reuse] = filter;
+    }
+    const auto   surface = itk::TetrahedralMeshTopology(r.Source->GetOutput()).GetSurfaceVertices().size();
+    const double off = MeanSurfaceDistance(fits[0]->GetOutput(), r.Phantom, 0.0);
+    const double on = MeanSurfaceDistance(fits[1]->GetOutput(), r.Phantom, 0.0);
+    const double share = static_cast<double>(fits[1]->GetNumberOfVertexSearches()) /
+                         (static_cast<double>(fits[1]->GetNumberOfIterations()) * surface);
+    std::cout << "modality " << static_cast<int>(modality) << ": " << fits[0]->GetNumberOfIterations()
+              << " steps without, " << fits[1]->GetNumberOfIterations() << " with; vertex searches per step and "
+              << "surface vertex " << share << ", " << fits[1]->GetNumberOfReusedMatches()
+              << " matches kept; mean surface distance " << off << " mm without, " << on << " mm with" << std::endl;
+    EXPECT_EQ(fits[0]->GetNumberOfVertexSearches(), fits[0]->GetNumberOfIterations() * surface);
+    EXPECT_EQ(fits[0]->GetNumberOfReusedMatches(), 0u);
+    EXPECT_GT(fits[1]->GetNumberOfReusedMatches(), 0u);
+    EXPECT_LT(share, 0.75);
+    EXPECT_NEAR(on, off, 0.02);
+    if (modality == Modality::BrightBlood)
+    {
+      auto filter = Fit(r, modality, 0.45);
+      for (const double bad : { -0.01, std::numeric_limits<double>::quiet_NaN() })
+      {
+        filter->SetMatchReuseDistance(bad);
+        std::ostringstream expected;
+        expected << "match reuse distance " << bad << " mm must be non-negative and finite";
+        EXPECT_NE(dbm_test::ExceptionText([&] { filter->Update(); }).find(expected.str()), std::string::npos);
+      }
+    }
+  }
 }
 
 TEST(TensorMassDeformableMeshFilter, RegionsThatDoNotSeeTheImageGetNoForce)

@@ -119,6 +119,13 @@ public:
   itkSetMacro(SlabPartialVolume, bool);
   itkGetConstMacro(SlabPartialVolume, bool);
   itkBooleanMacro(SlabPartialVolume);
+  /** Let the local fit keep a vertex's match while its profile has moved by at most this much (mm), instead of
+   * searching again at every step (TensorMassDeformableMeshFilter::SetMatchReuseDistance; default 0: every step).
+   * At 0.05 mm (a tenth of the profile step) the tracking of the bFFE benchmark phantom searches about a third as
+   * many vertices and takes a third less time, with its figures within their tests' bounds; on Sunnybrook
+   * SCD0000201 14 of the 40 fits then run to their cap (9 without), hence off; see the README. Set by Initialize(). */
+  itkSetMacro(MatchReuseDistance, double);
+  itkGetConstMacro(MatchReuseDistance, double);
   /** Divide each slice by the initialiser's level for it before the fit (LeftVentricleInitializer::
    * GetSliceIntensityScales, SliceIntensityNormalizationImageFilter), so that the boundary criteria, measured once
    * for the heart, hold on every slice (default on). On Sunnybrook SCD0000201, whose blood pool is twice as bright
@@ -246,6 +253,7 @@ private:
   double                                  m_EpicardialNeighbourhoodTolerance{ 0.0 };
   bool                                    m_HoldApex{ true };
   bool                                    m_SlabPartialVolume{ false };
+  double                                  m_MatchReuseDistance{ 0.0 };
   bool                                    m_NormalizeSliceIntensities{ true };
   ModelType::ConstPointer                 m_StartModel;
   int                                     m_StartFrame{ -1 };

@@ -130,6 +130,7 @@ CardiacMotionAnalyzer<TSequence>::Initialize()
   // Vertices whose match flips across them run limit cycles that kept 11 and 17 of the Sunnybrook patients' 40
   // fits from converging; slowed at each flip they settle (4 and 9 left at the cap, still creeping).
   deform->MatchFlipDampingOn();
+  deform->SetMatchReuseDistance(m_MatchReuseDistance);
   // Two rest-shape updates close what elasticity holds back from the previous frame (the systolic lag: on the
   // phantom the end-systolic volume is 2.9 % too large without them, 0.5 % with); the cap leaves room for them.
   deform->SetMaximumNumberOfIterations(1000);
@@ -379,6 +380,7 @@ CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) co
   os << indent << "EpicardialNeighbourhoodTolerance: " << m_EpicardialNeighbourhoodTolerance << std::endl;
   os << indent << "HoldApex: " << m_HoldApex << std::endl;
   os << indent << "SlabPartialVolume: " << m_SlabPartialVolume << std::endl;
+  os << indent << "MatchReuseDistance: " << m_MatchReuseDistance << " mm" << std::endl;
   os << indent << "NormalizeSliceIntensities: " << m_NormalizeSliceIntensities << std::endl;
   os << indent << "SliceIntensityScales: " << m_Normalization->GetScales() << std::endl;
   os << indent << "StartModel: " << (m_StartModel ? "given" : "generic, fitted to the start frame") << std::endl;

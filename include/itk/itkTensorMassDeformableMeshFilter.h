@@ -279,9 +279,25 @@ public:
   /** Mobility halvings of the last run (MatchFlipDamping), and the vertices they slowed. */
   itkGetConstMacro(NumberOfMatchFlips, SizeValueType);
   itkGetConstMacro(NumberOfVerticesSlowed, SizeValueType);
-  /** Re-run the boundary search every this many steps (default 1). */
+  /** Re-run the boundary search every this many steps (default 1); between searches the forces stay as they were. */
   itkSetMacro(SearchInterval, unsigned int);
   itkGetConstMacro(SearchInterval, unsigned int);
+  /** Beyond the paper: at a search step, a surface vertex keeps its last match instead of being searched again while
+   * the part of its profile the search read (from the vertex to the match) has moved by at most this distance (mm)
+   * since it was read, and the match lies within the shrinking extent; the match's distance is then measured again
+   * from the vertex along its normal, so the force follows the vertex as a search would. A search finds the nearest
+   * edge, so one that moved less than a fraction of the profile step finds the same edge. Near equilibrium the
+   * vertices move far less than that per step, and the search is most of a fit's time. A vertex without a match is
+   * always searched again, and so is every vertex once the extent is final (from half the cap): the flip damping
+   * needs each step's own matches there. A kept match is not exact: measured on the bFFE phantom, a search after the
+   * profile moved by d finds the match moved by about 0.3 d along the normal. 0 (default): every vertex is searched at
+   * every search step. */
+  itkSetMacro(MatchReuseDistance, double);
+  itkGetConstMacro(MatchReuseDistance, double);
+  /** Surface vertices searched by the last run, summed over its search steps, and the matches kept instead
+   * (MatchReuseDistance). */
+  itkGetConstMacro(NumberOfVertexSearches, SizeValueType);
+  itkGetConstMacro(NumberOfReusedMatches, SizeValueType);
 
   /** The stable time step of the last run (Courant limit, or 2 / sqrt(max eigenvalue) preconditioned). */
   itkGetConstMacro(StableTimeStep, double);
@@ -338,6 +354,11 @@ private:
     typename SearchType::Target                     Search;      // bound when ImageForces
     std::vector<double>                             Mobility;    // per vertex: 1, halved at each flip of its match
     std::vector<typename SearchType::Match>         LastMatches; // of the last search, per surface vertex
+    // Per surface vertex, with MatchReuseDistance: its match before the neighbourhood check (searched or kept), and
+    // its position and normal when it was last searched.
+    std::vector<typename SearchType::Match> Kept;
+    std::vector<ModelType::PointType>       SearchedAt;
+    std::vector<VectorType>                 SearchedNormal;
   };
   /** Checks the inputs, assembles the stiffness at the rest shape, and sets the start positions. */
   void
@@ -390,6 +411,9 @@ private:
   bool                              m_VelocityQuench{ false };
   bool                              m_MatchFlipDamping{ false };
   unsigned int                      m_SearchInterval{ 1 };
+  double                            m_MatchReuseDistance{ 0.0 };
+  SizeValueType                     m_NumberOfVertexSearches{ 0 };
+  SizeValueType                     m_NumberOfReusedMatches{ 0 };
   bool                              m_HasBasePlane{ false };
   ModelType::PointType              m_BasePlanePoint;
   VectorType                        m_BasePlaneNormal;

@@ -144,6 +144,11 @@ TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem
   {
     itkExceptionMacro("convergence window " << m_ConvergenceWindow << " (it must be at least 1 step)");
   }
+  if (!(m_MatchReuseDistance >= 0.0) || !std::isfinite(m_MatchReuseDistance))
+  {
+    itkExceptionMacro("match reuse distance " << m_MatchReuseDistance
+                                              << " mm must be non-negative and finite (0: search every vertex)");
+  }
 
   // Materials and fibres per tetrahedron; per-region internal scale.
   const SizeValueType tets = problem.Tetrahedra.size();
@@ -274,9 +279,55 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
   {
     positions[v] = ModelType::PointType(problem.X[v].data());
   }
-  const auto normals = problem.Topology.ComputeVertexNormals(positions);
-  auto matches = m_BoundarySearch->Search(problem.Search, positions, normals, extentScale, this->GetMultiThreader());
-  const auto & surface = problem.Search.SurfaceVertices;
+  const auto                              normals = problem.Topology.ComputeVertexNormals(positions);
+  const auto &                            surface = problem.Search.SurfaceVertices;
+  std::vector<typename SearchType::Match> matches;
+  // Matches are kept only while the extent shrinks: from then on the flip damping needs each step's own matches,
+  // and a fit that has not settled by half its cap keeps the search's own dynamics (measured: kept to the end, 20
+  // of SCD0000201's 40 fits ran to their cap, 14 this way).
+  if (m_MatchReuseDistance > 0.0 && progress < 1.0)
+  {
+    // The profile read from the vertex to its match has moved by at most the vertex's motion plus the normal's
+    // turn times the match's distance.
+    std::vector<char> which(surface.size(), 1);
+    for (SizeValueType s = 0; s < surface.size(); ++s)
+    {
+      auto & kept = problem.Kept[s];
+      if (!kept.Found)
+      {
+        continue;
+      }
+      const IdentifierType v = surface[s];
+      const double         moved = positions[v].EuclideanDistanceTo(problem.SearchedAt[s]) +
+                           (normals[v] - problem.SearchedNormal[s]).GetNorm() * std::abs(kept.Distance);
+      const double distance = (kept.Point - positions[v]) * normals[v];
+      if (moved <= m_MatchReuseDistance &&
+          std::abs(distance) <= m_BoundarySearch->GetExtent(problem.Search, s, extentScale))
+      {
+        which[s] = 0;
+        kept.Distance = distance;
+        ++m_NumberOfReusedMatches;
+      }
+    }
+    m_BoundarySearch->SearchVertices(
+      problem.Search, positions, normals, extentScale, which, problem.Kept, this->GetMultiThreader());
+    for (SizeValueType s = 0; s < surface.size(); ++s)
+    {
+      if (which[s])
+      {
+        problem.SearchedAt[s] = positions[surface[s]];
+        problem.SearchedNormal[s] = normals[surface[s]];
+        ++m_NumberOfVertexSearches;
+      }
+    }
+    matches = problem.Kept;
+    m_BoundarySearch->CheckNeighbourhoods(problem.Search, normals, matches);
+  }
+  else
+  {
+    matches = m_BoundarySearch->Search(problem.Search, positions, normals, extentScale, this->GetMultiThreader());
+    m_NumberOfVertexSearches += surface.size();
+  }
   const auto & regions = problem.Search.VertexRegion;
   m_NumberOfMatches = 0;
   m_MeanMatchDistance = 0.0;
@@ -702,6 +753,8 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   m_NumberOfBacktrackedSteps = 0;
   m_NumberOfQuenches = 0;
   m_NumberOfMatchFlips = 0;
+  m_NumberOfVertexSearches = 0;
+  m_NumberOfReusedMatches = 0;
   m_RestShapeUpdatesDone = 0;
   m_ReachedIterationLimit = false;
   m_NumberOfMatches = 0;
@@ -713,6 +766,9 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   {
     problem.Search = m_BoundarySearch->Bind(this->GetImage(), input, problem.Topology);
     problem.LastMatches.assign(problem.Search.SurfaceVertices.size(), typename SearchType::Match{});
+    problem.Kept = problem.LastMatches;
+    problem.SearchedAt.resize(problem.Search.SurfaceVertices.size());
+    problem.SearchedNormal.resize(problem.Search.SurfaceVertices.size());
     // The search runs on this filter's threader, with its number of work units.
     this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   }
@@ -751,6 +807,7 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << ", ConvergenceTolerance: " << m_ConvergenceTolerance << ", MaximumMotionTolerance: " << m_MaximumMotionTolerance
      << ", ConvergenceWindow: " << m_ConvergenceWindow << ", VelocityQuench: " << m_VelocityQuench
      << ", MatchFlipDamping: " << m_MatchFlipDamping << ", SearchInterval: " << m_SearchInterval
+     << ", MatchReuseDistance: " << m_MatchReuseDistance << " mm"
      << ", NumberOfRestShapeUpdates: " << m_NumberOfRestShapeUpdates << std::endl;
   os << indent << "BasePlane: " << (m_HasBasePlane ? "set" : "none") << " (point " << m_BasePlanePoint << ", normal "
      << m_BasePlaneNormal << ", weight " << m_BasePlaneWeight << ")" << std::endl;
@@ -762,8 +819,8 @@ TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent inde
      << ", fixed forces: " << m_FixedForces.size() << std::endl;
   os << indent << "Last run: " << m_NumberOfIterations << " steps (stable step " << m_StableTimeStep << ", Courant "
      << m_CourantTimeStep << "), " << m_NumberOfBacktrackedSteps << " backtracked, " << m_NumberOfQuenches
-     << " quenched, " << m_NumberOfMatchFlips << " match flips (" << m_NumberOfVerticesSlowed << " vertices slowed)"
-     << std::endl;
+     << " quenched, " << m_NumberOfMatchFlips << " match flips (" << m_NumberOfVerticesSlowed << " vertices slowed), "
+     << m_NumberOfVertexSearches << " vertex searches, " << m_NumberOfReusedMatches << " matches kept" << std::endl;
   m_BoundarySearch->Print(os, indent.GetNextIndent());
 }
 } // namespace itk

@@ -56,12 +56,26 @@ ExactEjectionFraction(SourceType * source)
   return itk::VentricularFunction::SummarizeVolumeCurve(v).EjectionFraction;
 }
 
+// The local fit as the case asks: argument 2 is its MatchReuseDistance in micrometres (0: every vertex searched at
+// every step). Counts the vertex searches of every fit it runs.
+void
+ConfigureFit(benchmark::State & state, AnalyzerType * analyzer, unsigned long & searches)
+{
+  auto * deform = analyzer->GetModifiableTracker()->GetModifiableDeformableFilter();
+  deform->SetMatchReuseDistance(1e-3 * static_cast<double>(state.range(2)));
+  deform->AddObserver(itk::EndEvent(), [deform, &searches](const itk::EventObject &) {
+    searches += deform->GetNumberOfVertexSearches();
+  });
+}
+
 void
 SetCounters(benchmark::State & state, unsigned int frames, const SequenceType * sequence, double ef, double exact,
-            unsigned long steps)
+            unsigned long steps, unsigned long searches)
 {
-  // The work done, which the time follows: steps of the local fits (all passes and rest-shape updates).
+  // The work done, which the time follows: steps of the local fits (all passes and rest-shape updates), and the
+  // surface vertices searched in them.
   state.counters["fit_steps"] = static_cast<double>(steps);
+  state.counters["vertex_searches"] = static_cast<double>(searches);
   state.counters["seconds_per_frame"] = benchmark::Counter(
     static_cast<double>(frames), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["sequence_MB_buffered"] = sequence->GetBufferedRegion().GetNumberOfPixels() * sizeof(float) / 1e6;
@@ -73,7 +87,7 @@ BM_Tracker_Module(benchmark::State & state)
 {
   const auto                 frames = static_cast<unsigned int>(state.range(0));
   double                     ef = 0.0, exact = 0.0;
-  unsigned long              steps = 0;
+  unsigned long              steps = 0, searches = 0;
   SequenceType::ConstPointer sequence;
   for (auto _ : state)
   {
@@ -86,6 +100,8 @@ BM_Tracker_Module(benchmark::State & state)
     auto analyzer = AnalyzerType::New();
     analyzer->SetSequence(source->GetOutput());
     analyzer->Initialize();
+    searches = 0;
+    ConfigureFit(state, analyzer, searches);
     state.ResumeTiming();
     analyzer->Track();
     state.PauseTiming();
@@ -98,7 +114,7 @@ BM_Tracker_Module(benchmark::State & state)
       steps += n;
     state.ResumeTiming();
   }
-  SetCounters(state, frames, sequence, ef, exact, steps);
+  SetCounters(state, frames, sequence, ef, exact, steps, searches);
 }
 
 // Baseline: every frame fitted on its own from the generic model, with the tracker's own (identically
@@ -108,7 +124,7 @@ BM_Tracker_IndependentFits(benchmark::State & state)
 {
   const auto                 frames = static_cast<unsigned int>(state.range(0));
   double                     ef = 0.0, exact = 0.0;
-  unsigned long              steps = 0;
+  unsigned long              steps = 0, searches = 0;
   SequenceType::ConstPointer sequence;
   for (auto _ : state)
   {
@@ -121,6 +137,8 @@ BM_Tracker_IndependentFits(benchmark::State & state)
     auto analyzer = AnalyzerType::New();
     analyzer->SetSequence(source->GetOutput());
     analyzer->Initialize();
+    searches = 0;
+    ConfigureFit(state, analyzer, searches);
     auto * tracker = analyzer->GetModifiableTracker();
     auto * registration = tracker->GetModifiableRegistration();
     auto * deform = tracker->GetModifiableDeformableFilter();
@@ -150,18 +168,24 @@ BM_Tracker_IndependentFits(benchmark::State & state)
     sequence = source->GetOutput();
     state.ResumeTiming();
   }
-  SetCounters(state, frames, sequence, ef, exact, steps);
+  SetCounters(state, frames, sequence, ef, exact, steps, searches);
 }
 } // namespace
 
-// Arguments: frames, and whether the phantom is streamed (1: each frame rendered when the stage asks for it,
-// inside the timing, and only one frame buffered at a time) or rendered whole before the timing (0).
-BENCHMARK(BM_Tracker_Module)->Args({ 15, 0 })->Args({ 15, 1 })->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
-BENCHMARK(BM_Tracker_IndependentFits)
-  ->Args({ 15, 0 })
-  ->Args({ 15, 1 })
-  ->Unit(benchmark::kSecond)
-  ->Iterations(1)
-  ->UseRealTime();
+namespace
+{
+// Arguments: frames; whether the phantom is streamed (1: each frame rendered when the stage asks for it, inside the
+// timing, and only one frame buffered at a time) or rendered whole before the timing (0); the local fit's
+// MatchReuseDistance in micrometres (0 by default; 50, a tenth of the profile step).
+void
+TrackerCases(benchmark::internal::Benchmark * b)
+{
+  b->Args({ 15, 0, 0 })->Args({ 15, 0, 50 })->Args({ 15, 1, 0 });
+  b->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+}
+} // namespace
+
+BENCHMARK(BM_Tracker_Module)->Apply(TrackerCases);
+BENCHMARK(BM_Tracker_IndependentFits)->Apply(TrackerCases);
 
 BENCHMARK_MAIN();
