@@ -354,7 +354,7 @@ private:
     typename SearchType::Target                     Search;      // bound when ImageForces
     std::vector<double>                             Mobility;    // per vertex: 1, halved at each flip of its match
     std::vector<typename SearchType::Match>         LastMatches; // of the last search, per surface vertex
-    // Per surface vertex, with MatchReuseDistance: its match before the neighbourhood check (searched or kept), and
+    // Per surface vertex: its match before the neighbourhood check (searched, or kept with MatchReuseDistance), and
     // its position and normal when it was last searched.
     std::vector<typename SearchType::Match> Kept;
     std::vector<ModelType::PointType>       SearchedAt;

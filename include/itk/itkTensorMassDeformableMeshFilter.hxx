@@ -279,17 +279,16 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
   {
     positions[v] = ModelType::PointType(problem.X[v].data());
   }
-  const auto                              normals = problem.Topology.ComputeVertexNormals(positions);
-  const auto &                            surface = problem.Search.SurfaceVertices;
-  std::vector<typename SearchType::Match> matches;
+  const auto   normals = problem.Topology.ComputeVertexNormals(positions);
+  const auto & surface = problem.Search.SurfaceVertices;
   // Matches are kept only while the extent shrinks: from then on the flip damping needs each step's own matches,
   // and a fit that has not settled by half its cap keeps the search's own dynamics (measured: kept to the end, 20
-  // of SCD0000201's 40 fits ran to their cap, 14 this way).
+  // of SCD0000201's 40 fits ran to their cap, 14 this way). Without kept matches this is Search(), bit for bit.
+  std::vector<char> which(surface.size(), 1);
   if (m_MatchReuseDistance > 0.0 && progress < 1.0)
   {
     // The profile read from the vertex to its match has moved by at most the vertex's motion plus the normal's
     // turn times the match's distance.
-    std::vector<char> which(surface.size(), 1);
     for (SizeValueType s = 0; s < surface.size(); ++s)
     {
       auto & kept = problem.Kept[s];
@@ -309,25 +308,20 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
         ++m_NumberOfReusedMatches;
       }
     }
-    m_BoundarySearch->SearchVertices(
-      problem.Search, positions, normals, extentScale, which, problem.Kept, this->GetMultiThreader());
-    for (SizeValueType s = 0; s < surface.size(); ++s)
-    {
-      if (which[s])
-      {
-        problem.SearchedAt[s] = positions[surface[s]];
-        problem.SearchedNormal[s] = normals[surface[s]];
-        ++m_NumberOfVertexSearches;
-      }
-    }
-    matches = problem.Kept;
-    m_BoundarySearch->CheckNeighbourhoods(problem.Search, normals, matches);
   }
-  else
+  m_BoundarySearch->SearchVertices(
+    problem.Search, positions, normals, extentScale, which, problem.Kept, this->GetMultiThreader());
+  for (SizeValueType s = 0; s < surface.size(); ++s)
   {
-    matches = m_BoundarySearch->Search(problem.Search, positions, normals, extentScale, this->GetMultiThreader());
-    m_NumberOfVertexSearches += surface.size();
+    if (which[s])
+    {
+      problem.SearchedAt[s] = positions[surface[s]];
+      problem.SearchedNormal[s] = normals[surface[s]];
+      ++m_NumberOfVertexSearches;
+    }
   }
+  auto matches = problem.Kept;
+  m_BoundarySearch->CheckNeighbourhoods(problem.Search, normals, matches);
   const auto & regions = problem.Search.VertexRegion;
   m_NumberOfMatches = 0;
   m_MeanMatchDistance = 0.0;
