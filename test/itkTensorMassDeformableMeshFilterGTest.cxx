@@ -901,6 +901,49 @@ TEST(TensorMassDeformableMeshFilter, RunsExactlyWhenItsInputOrItsSearchChanged)
   EXPECT_EQ(sourceRuns.Runs(), 1u);
 }
 
+TEST(TensorMassDeformableMeshFilter, RebuildsItsTopologyWhenTheConnectivityChanges)
+{
+  // The filter keeps its input's topology for the next fit (a tracker fits one connectivity frame after frame). The
+  // six- and five-tetrahedron splits of one block (the same vertices, other tetrahedra) and a finer block, sheared
+  // (bottom fixed, top pulled along x) one after the other through one filter, must each give what a new filter
+  // gives, to the last bit.
+  const auto shear = [](FilterType * filter, ModelType * model) {
+    const auto                       x = itk::TetrahedralMeshTopology::GetPositions(model);
+    Forces                           forces(x.size(), NoForce);
+    std::vector<itk::IdentifierType> fixed;
+    for (itk::IdentifierType v = 0; v < x.size(); ++v)
+    {
+      if (x[v][2] == 0.0)
+        fixed.push_back(v);
+      else if (x[v][2] == 20.0)
+        forces[v][0] = 0.01;
+    }
+    filter->SetInput(model);
+    filter->SetFixedVertices(fixed);
+    filter->SetExternalForces(forces);
+    filter->SetMaterials({ FilterType::Material::Isotropic(1.0, 0.3) });
+    filter->SetSolverMode(FilterType::SolverModeType::Static);
+    filter->Update();
+    ModelType::Pointer result = ModelType::New();
+    result->DeepCopy(filter->GetOutput());
+    return result;
+  };
+  const std::vector<ModelType::Pointer> models = { dbm_test::CubeBlock(2, 10.0, false),
+                                                   dbm_test::CubeBlock(2, 10.0, true),
+                                                   dbm_test::CubeBlock(4, 5.0, false),
+                                                   dbm_test::CubeBlock(2, 10.0, false) };
+  auto                                  reused = FilterType::New();
+  for (const auto & model : models)
+  {
+    const auto again = shear(reused, model);
+    const auto fresh = shear(FilterType::New(), model);
+    ASSERT_EQ(again->GetNumberOfPoints(), fresh->GetNumberOfPoints());
+    EXPECT_EQ(MaxDifference(again, fresh), 0.0);
+  }
+  // The splits deform differently, so a topology kept from the other split would show.
+  EXPECT_GT(MaxDifference(shear(FilterType::New(), models[0]), shear(FilterType::New(), models[1])), 1e-3);
+}
+
 TEST(TensorMassDeformableMeshFilter, BacktrackingKeepsEveryTetrahedronPositive)
 {
   // The centre vertex of a block starts 9.5 of its 10 mm towards the top face and springs back; near the stable

@@ -336,7 +336,7 @@ private:
   /** What one run works on, built by Prepare and shared by the named steps below. */
   struct Problem
   {
-    TetrahedralMeshTopology                         Topology;
+    const TetrahedralMeshTopology *                 Topology{ nullptr }; // the filter's m_Topology
     std::vector<ModelType::TetrahedronConnectivity> Tetrahedra;
     std::vector<Material>                           Materials; // per tetrahedron, region scale applied
     std::vector<Vector3>                            Fibres;    // per tetrahedron, unit or zero
@@ -390,7 +390,10 @@ private:
   void
   WriteOutput(const ModelType * input, const Problem & problem);
 
-  typename SearchType::Pointer      m_BoundarySearch;
+  typename SearchType::Pointer m_BoundarySearch;
+  // Of the last input: a tracker fits one connectivity frame after frame, and the topology is rebuilt only when the
+  // connectivity changes.
+  TetrahedralMeshTopology           m_Topology;
   std::vector<Material>             m_Materials{ Material::Isotropic(1.0, 0.3) };
   std::map<int, RegionScale>        m_RegionScales;
   std::vector<ModelType::PointType> m_RestPositions;

@@ -68,17 +68,21 @@ void
 TensorMassDeformableMeshFilter<TImage>::Prepare(const ModelType * input, Problem & problem)
 {
   problem.Tetrahedra = input->GetCheckedTetrahedra();
-  problem.Topology = TetrahedralMeshTopology(input);
   const auto          start = TetrahedralMeshTopology::GetPositions(input);
   const SizeValueType n = start.size();
-  const auto          rest = m_RestPositions.empty() ? start : m_RestPositions;
+  if (m_Topology.GetNumberOfPoints() != n || m_Topology.GetTetrahedra() != problem.Tetrahedra)
+  {
+    m_Topology = TetrahedralMeshTopology(problem.Tetrahedra, n);
+  }
+  problem.Topology = &m_Topology;
+  const auto rest = m_RestPositions.empty() ? start : m_RestPositions;
   if (rest.size() != n)
   {
     itkExceptionMacro("rest positions: " << rest.size() << " given for a model of " << n << " vertices");
   }
   for (SizeValueType v = 0; v < n; ++v)
   {
-    const auto range = problem.Topology.GetVertexTetrahedra(v);
+    const auto range = problem.Topology->GetVertexTetrahedra(v);
     if (range.first == range.second)
     {
       itkExceptionMacro("vertex " << v << " belongs to no tetrahedron: it has no mass or stiffness");
@@ -217,7 +221,7 @@ TensorMassDeformableMeshFilter<TImage>::AssembleAtRest(Problem & problem) const
   {
     rest[v] = ModelType::PointType(problem.Rest[v].data());
   }
-  problem.K = TensorMassStiffness::Assemble(problem.Topology, rest, problem.Fibres, problem.Materials);
+  problem.K = TensorMassStiffness::Assemble(*problem.Topology, rest, problem.Fibres, problem.Materials);
   problem.InverseDiagonal.assign(rest.size(), Matrix3::Zero());
   for (SizeValueType v = 0; v < rest.size(); ++v)
   {
@@ -279,7 +283,7 @@ TensorMassDeformableMeshFilter<TImage>::ComputeExternalForces(Problem & problem,
   {
     positions[v] = ModelType::PointType(problem.X[v].data());
   }
-  const auto   normals = problem.Topology.ComputeVertexNormals(positions);
+  const auto   normals = problem.Topology->ComputeVertexNormals(positions);
   const auto & surface = problem.Search.SurfaceVertices;
   // Matches are kept only while the extent shrinks: from then on the flip damping needs each step's own matches,
   // and a fit that has not settled by half its cap keeps the search's own dynamics (measured: kept to the end, 20
@@ -397,7 +401,7 @@ TensorMassDeformableMeshFilter<TImage>::EstimateStableTimeStep(const Problem &  
   const SizeValueType n = problem.X.size();
   // The paper's Courant estimate: shortest edge, stiffest material.
   double shortest = std::numeric_limits<double>::max(), stiffest = 0.0;
-  for (const auto & e : problem.Topology.GetEdges())
+  for (const auto & e : problem.Topology->GetEdges())
   {
     shortest = std::min(shortest, (problem.Rest[e.first] - problem.Rest[e.second]).norm());
   }
@@ -415,7 +419,7 @@ TensorMassDeformableMeshFilter<TImage>::EstimateStableTimeStep(const Problem &  
   double lambda = 0.0;
   for (int it = 0; it < 60; ++it)
   {
-    TensorMassStiffness::Force(problem.Topology, problem.K, q, f);
+    TensorMassStiffness::Force(*problem.Topology, problem.K, q, f);
     double norm = 0.0;
     for (SizeValueType v = 0; v < n; ++v)
     {
@@ -464,7 +468,7 @@ TensorMassDeformableMeshFilter<TImage>::SolveStatic(Problem & problem)
   {
     fixedDofs[3 * v] = fixedDofs[3 * v + 1] = fixedDofs[3 * v + 2] = problem.Fixed[v];
   }
-  m_NumberOfIterations = TensorMassStiffness::SolveStatic(problem.Topology, problem.K, forces, fixedDofs, u);
+  m_NumberOfIterations = TensorMassStiffness::SolveStatic(*problem.Topology, problem.K, forces, fixedDofs, u);
   for (SizeValueType v = 0; v < n; ++v)
   {
     problem.X[v] = problem.Rest[v] + u[v];
@@ -533,7 +537,7 @@ TensorMassDeformableMeshFilter<TImage>::Integrate(Problem & problem)
     {
       u[v] = problem.X[v] - problem.Rest[v];
     }
-    TensorMassStiffness::Force(problem.Topology, problem.K, u, internal);
+    TensorMassStiffness::Force(*problem.Topology, problem.K, u, internal);
     // The velocity after this step from the velocity before it (zero for a start from rest).
     const auto advance = [&](SizeValueType v, const Vector3 & before) -> Vector3 {
       return problem.Fixed[v]
@@ -758,7 +762,7 @@ TensorMassDeformableMeshFilter<TImage>::GenerateData()
   problem.Mobility.assign(problem.X.size(), 1.0);
   if (problem.ImageForces)
   {
-    problem.Search = m_BoundarySearch->Bind(this->GetImage(), input, problem.Topology);
+    problem.Search = m_BoundarySearch->Bind(this->GetImage(), input, *problem.Topology);
     problem.LastMatches.assign(problem.Search.SurfaceVertices.size(), typename SearchType::Match{});
     problem.Kept = problem.LastMatches;
     problem.SearchedAt.resize(problem.Search.SurfaceVertices.size());
