@@ -91,6 +91,9 @@ Usage(const char * name)
     << "  --match-reuse-distance D  keep a vertex's match while its profile moves by at most D mm instead of\n"
     << "                     searching again at every step: a third less tracking time at 0.05\n"
     << "                     (CardiacMotionAnalyzer::MatchReuseDistance; default 0, see the README)\n"
+    << "  --mean-of-strain   segment and global strains as the mean of the tetrahedra's strain, instead of the\n"
+    << "                     strain of their mean deformation (CardiacMotionAnalyzer::AverageDeformationGradient,\n"
+    << "                     on by default: the mean of the strain reads a rippled wall as stretched)\n"
     << "  --no-figures       skip the PNG overlays and plots\n"
     << "Phantom options (with --phantom): --ef F (default 0.55), --frames N, --noise none|gaussian|rician\n"
     << "  (default: rician for the MR presets, which are magnitude images; gaussian for spect, counts),\n"
@@ -134,7 +137,7 @@ main(int argc, char * argv[])
   std::string modality;
   double      extent = 10.0, weight = -1.0, ef = 0.55, snr = 20.0, minimumWall = -1.0, neighbourhood = 0.0, reuse = 0.0;
   unsigned    iterations = 1000, frames = 0, seed = 2003;
-  bool        figures = true, holdApex = true, normalizeSlices = true, slabPartialVolume = false;
+  bool        figures = true, holdApex = true, normalizeSlices = true, slabPartialVolume = false, meanStrain = false;
   auto        subdivision = itk::LeftVentricleModelSource::SubdivisionType::Kuhn;
   int         restUpdates = -1;
   for (int i = 1; i < argc; ++i)
@@ -191,6 +194,8 @@ main(int argc, char * argv[])
       slabPartialVolume = true;
     else if (option == "--match-reuse-distance")
       reuse = dbm_example::ParseNumber(option, value(), 0.0, 10.0);
+    else if (option == "--mean-of-strain")
+      meanStrain = true;
     else if (!option.empty() && option[0] == '-')
     {
       std::cerr << "unknown option " << option << " (see --help)\n";
@@ -300,6 +305,7 @@ main(int argc, char * argv[])
     analyzer->SetMatchReuseDistance(reuse);
     analyzer->GetModifiableModelSource()->SetSubdivision(subdivision);
     analyzer->SetNormalizeSliceIntensities(normalizeSlices);
+    analyzer->SetAverageDeformationGradient(!meanStrain);
     std::cerr << "initialise: finding the LV (" << ModalityName(modalityType) << ")\n";
     analyzer->Initialize();
     for (const auto & w : analyzer->GetWarnings())
@@ -419,6 +425,8 @@ main(int argc, char * argv[])
            << "    \"slab_partial_volume\": {\"value\": " << (slabPartialVolume ? "true" : "false")
            << ", \"automatic\": false},\n"
            << "    \"match_reuse_distance_mm\": {\"value\": " << reuse << ", \"automatic\": false},\n"
+           << "    \"segment_strain\": {\"value\": \"" << (meanStrain ? "mean_of_strain" : "strain_of_mean_deformation")
+           << "\", \"automatic\": false},\n"
            << "    \"slice_intensity_scales\": {\"value\": " << list(analyzer->GetSliceIntensityScales())
            << ", \"automatic\": true},\n"
            << "    \"start_frame\": {\"value\": " << init->GetEndDiastolicFrame() << ", \"automatic\": true},\n"

@@ -117,6 +117,17 @@ MyocardialStrainFilter::GenerateData()
   // Fibre means are over the tetrahedra that have a fibre.
   double                fibreVolume = 0.0;
   std::map<int, double> segmentFibreVolume;
+  // For AverageDeformationGradient: per segment and over all, the volume-weighted sum of Q^T F Q; and each fibred
+  // tetrahedron's segment, volume and fibre in its local frame.
+  std::map<int, Matrix3> segmentGradient;
+  Matrix3                globalGradient = Matrix3::Zero();
+  struct LocalFibre
+  {
+    int     Segment;
+    double  Volume;
+    Vector3 Direction;
+  };
+  std::vector<LocalFibre> localFibres;
   for (SizeValueType c = 0; c < tets.size(); ++c)
   {
     const auto & t = tets[c];
@@ -168,7 +179,20 @@ MyocardialStrainFilter::GenerateData()
       (*along)(c) = user.dot(E * user);
     }
 
-    StrainMeans & segment = m_SegmentMeans[output->GetRegionLabel(c)];
+    const int label = output->GetRegionLabel(c);
+    Matrix3   Q;
+    Q.col(0) = er;
+    Q.col(1) = ec;
+    Q.col(2) = axis;
+    const Matrix3 local = Q.transpose() * F * Q;
+    segmentGradient.emplace(label, Matrix3::Zero()).first->second += volume * local;
+    globalGradient += volume * local;
+    if (fibreNorm > 0.0)
+    {
+      localFibres.push_back({ label, volume, Q.transpose() * a });
+    }
+
+    StrainMeans & segment = m_SegmentMeans[label];
     for (StrainMeans * m : { &segment, &m_GlobalMeans })
     {
       m->Radial += volume * radial(c);
@@ -182,7 +206,36 @@ MyocardialStrainFilter::GenerateData()
       segment.Fibre += volume * fibreStrain(c);
       m_GlobalMeans.Fibre += volume * fibreStrain(c);
       fibreVolume += volume;
-      segmentFibreVolume[output->GetRegionLabel(c)] += volume;
+      segmentFibreVolume[label] += volume;
+    }
+  }
+  if (m_AverageDeformationGradient)
+  {
+    const auto strainOf = [](const Matrix3 & sum, double volume) {
+      const Matrix3 mean = sum / volume;
+      return Matrix3(0.5 * (mean.transpose() * mean - Matrix3::Identity()));
+    };
+    std::map<int, Matrix3> segmentStrain;
+    for (auto & s : m_SegmentMeans)
+    {
+      segmentStrain[s.first] = strainOf(segmentGradient[s.first], s.second.Volume);
+    }
+    const Matrix3 globalStrain = strainOf(globalGradient, m_GlobalMeans.Volume);
+    const auto    assign = [](StrainMeans & m, const Matrix3 & E) {
+      m.Radial = m.Volume * E(0, 0);
+      m.Circumferential = m.Volume * E(1, 1);
+      m.Longitudinal = m.Volume * E(2, 2);
+      m.Fibre = 0.0;
+    };
+    for (auto & s : m_SegmentMeans)
+    {
+      assign(s.second, segmentStrain[s.first]);
+    }
+    assign(m_GlobalMeans, globalStrain);
+    for (const auto & f : localFibres)
+    {
+      m_SegmentMeans[f.Segment].Fibre += f.Volume * f.Direction.dot(segmentStrain[f.Segment] * f.Direction);
+      m_GlobalMeans.Fibre += f.Volume * f.Direction.dot(globalStrain * f.Direction);
     }
   }
   const auto normalise = [](StrainMeans & m, double withFibre) {
@@ -204,6 +257,7 @@ MyocardialStrainFilter::PrintSelf(std::ostream & os, Indent indent) const
   Superclass::PrintSelf(os, indent);
   os << indent << "Materials: " << m_Materials.size() << std::endl;
   os << indent << "Direction: " << m_Direction << std::endl;
+  os << indent << "AverageDeformationGradient: " << m_AverageDeformationGradient << std::endl;
   os << indent << "Segments: " << m_SegmentMeans.size() << std::endl;
 }
 } // namespace itk

@@ -15,6 +15,7 @@
  *  limitations under the License.
  *
  *=========================================================================*/
+#include "dbmStrainHelpers.h"
 #include "dbmSunnybrook.h"
 #include "dbmTestHelpers.h"
 #include "dbmTrackingHelpers.h"
@@ -52,62 +53,17 @@ ExactCavityVolumes(dbm_tracking::SequenceSourceType * sequence)
   return exact;
 }
 
-// Per AHA segment at the frame, the exact Err, Ecc, Ell: the phantom's Green-Lagrange strain (relative to phase 0
-// = the start frame) at the barycentre of each tetrahedron of the start-frame fit, in the local frame of the fit's
-// long axis, volume-weighted like the filter's means.
-std::map<int, std::array<double, 3>>
-ExactSegmentStrain(const itk::BiomechanicalModel * start, const itk::CardiacPhantom * phantom, double phase)
-{
-  const itk::TetrahedralMeshTopology   topology(start);
-  const auto                           axis = itk::VentricularFunction::ComputeLongAxis(start, topology);
-  const Vector3                        el(axis.Direction[0], axis.Direction[1], axis.Direction[2]);
-  const Vector3                        c(axis.Centre[0], axis.Centre[1], axis.Centre[2]);
-  std::map<int, std::array<double, 4>> sums;
-  for (itk::IdentifierType t = 0; t < start->GetNumberOfCells(); ++t)
-  {
-    const auto tet = start->GetTetrahedra()[t];
-    Vector3    x[4], b = Vector3::Zero();
-    for (int k = 0; k < 4; ++k)
-    {
-      const auto p = start->GetPoint(tet[k]);
-      x[k] = Vector3(p[0], p[1], p[2]);
-      b += 0.25 * x[k];
-    }
-    const double volume = std::abs((x[1] - x[0]).cross(x[2] - x[0]).dot(x[3] - x[0])) / 6.0;
-    Vector3      radial = (b - c) - el * el.dot(b - c);
-    if (radial.norm() < 1e-9)
-      continue;
-    radial.normalize();
-    const Vector3                  circumferential = el.cross(radial);
-    itk::CardiacPhantom::PointType q;
-    for (int i = 0; i < 3; ++i)
-      q[i] = b[i];
-    const auto E = phantom->GetGreenLagrangeStrain(q, phase);
-    Matrix3    e;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        e(i, j) = E(i, j);
-    auto & s = sums[start->GetRegionLabel(t)];
-    s[0] += volume * radial.dot(e * radial);
-    s[1] += volume * circumferential.dot(e * circumferential);
-    s[2] += volume * el.dot(e * el);
-    s[3] += volume;
-  }
-  std::map<int, std::array<double, 3>> means;
-  for (const auto & s : sums)
-    means[s.first] = { { s.second[0] / s.second[3], s.second[1] / s.second[3], s.second[2] / s.second[3] } };
-  return means;
-}
-
 // The analyzer's end-systolic segment means against the exact ones of the sequence's phantom (ExactSegmentStrain
-// on the analyzer's ED model, at its ES frame's phase), printed; per segment the signed errors of Err, Ecc, Ell.
+// on the analyzer's ED model, at its ES frame's phase, averaged as the analyzer averages), printed; per segment the
+// signed errors of Err, Ecc, Ell.
 std::map<int, std::array<double, 3>>
 SegmentStrainErrors(const AnalyzerType * analyzer, dbm_tracking::SequenceSourceType * sequence)
 {
   const auto &                         s = analyzer->GetSummary().Closed;
-  const auto                           exact = ExactSegmentStrain(analyzer->GetModel(s.EndDiastolicFrame),
-                                        sequence->GetModifiablePhantom(),
-                                        sequence->GetFramePhase(s.EndSystolicFrame));
+  const auto                           exact = dbm_strain::ExactSegmentStrain(analyzer->GetModel(s.EndDiastolicFrame),
+                                                    sequence->GetModifiablePhantom(),
+                                                    sequence->GetFramePhase(s.EndSystolicFrame),
+                                                    analyzer->GetAverageDeformationGradient());
   std::map<int, std::array<double, 3>> errors;
   for (const auto & segment : analyzer->GetSegmentStrains(s.EndSystolicFrame))
   {
@@ -308,11 +264,15 @@ TEST_P(CardiacMotionAnalyzerOnThePhantom, TracksTheCycleToTheExactVolumesAndSurf
 // (a wall a tenth of a voxel too far in over the whole endocardium), the closure 5.5 mm, 3 fits at their cap. Before
 // the initialiser stopped dividing dark blood by its in-plane shading, the ED fit was 16 % large and its
 // myocardium 39 % small.
-// Strain: issue 10 asks 0.03 per segment; measured on bFFE Err 0.070, Ecc 0.059, Ell 0.074 (the apical
-// cap, segment 17, whose material slides along walls that barely move), on black-blood 0.17, 0.12, 0.21: bounds
-// just above; on SPECT 0.15, 0.10, 0.08. The bFFE Err bound holds for this noise draw: over 8 draws the worst Err is
-// 0.065-0.138, Ecc and Ell stay within theirs (doc/CardiacMotionAnalysis-measurements.md). Most of the systematic part
-// is sliding along the walls that the image does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below).
+// Strain: issue 10 asks 0.03 per segment. Averaged as the analyzer does by default (the strain of each segment's
+// mean deformation, against the exact strain averaged the same way), measured on bFFE Err 0.074, Ecc 0.065, Ell
+// 0.079 (the apical cap, segment 17, whose material slides along walls that barely move), on black-blood 0.18, 0.12,
+// 0.21, on SPECT 0.16, 0.10, 0.11: bounds just above. As the mean of the strain they were 0.070, 0.059, 0.074; 0.17,
+// 0.12, 0.21; 0.15, 0.10, 0.08: segments 1-12 are as close or closer now (bFFE 0.063, 0.022, 0.017 against 0.070,
+// 0.025, 0.023), the apical ones further off (SPECT's cap Ell -0.011 against the exact -0.120, was -0.034 against
+// -0.108). With the mean of the strain the bFFE Err bound held over 8 noise draws (worst Err 0.065-0.138; doc/
+// CardiacMotionAnalysis-measurements.md). Most of the systematic part is sliding along the walls that the image
+// does not show (RecoversTheSegmentStrainWhereTheWallsShowTheMotion, below).
 // Fits at their cap: bFFE none, black-blood 3, SPECT 3.
 // Black blood again with the apical cap placed by the slices' partial volume (CardiacMotionAnalyzer::
 // SlabPartialVolume, off by default): EF 53.2 %, volumes within 4.5 %, 0.78 mm, at most 4 fits at their cap (3
@@ -342,7 +302,7 @@ INSTANTIATE_TEST_SUITE_P(
                  false,
                  3,
                  0.07 },
-    PhantomCase{ dbm_registration::Modality::SPECT, 1.0, 0.09, 0.15, { 0.17, 0.11, 0.09 }, 0.07, 1.5, false, 3, 0.08 },
+    PhantomCase{ dbm_registration::Modality::SPECT, 1.0, 0.09, 0.15, { 0.17, 0.11, 0.12 }, 0.07, 1.5, false, 3, 0.08 },
     PhantomCase{ dbm_registration::Modality::BlackBlood,
                  1.5,
                  0.055,
@@ -529,9 +489,9 @@ TEST(CardiacMotionAnalyzer, RecoversTheSegmentStrainWhereTheWallsShowTheMotion)
   // each wall's motion along its normal only. The phantom moves its points along rays from the axis in the frame
   // where its sections are circles; on its elliptical sections those rays are not the normals, and the fit slides
   // otherwise (doc/CardiacMotionAnalysis-measurements.md, "Where the segment strain error comes from"). With
-  // circular sections and no noise, segments 1-12 measure the method's own error (Err 0.034, Ecc 0.008, Ell
-  // 0.014). The apical segments are printed, not bounded: there the phantom's material slides along walls that
-  // barely move, which the image does not show either.
+  // circular sections and no noise, segments 1-12 measure the method's own error (Err 0.036, Ecc 0.007, Ell
+  // 0.015; as the mean of the strain 0.034, 0.008, 0.014). The apical segments are printed, not bounded: there the
+  // phantom's material slides along walls that barely move, which the image does not show either.
   auto sequence = dbm_tracking::Sequence(dbm_registration::Modality::BrightBlood);
   sequence->SetNoise(dbm_tracking::SequenceSourceType::NoiseType::None);
   sequence->GetModifiablePhantom()->SetEllipticity(1.0);

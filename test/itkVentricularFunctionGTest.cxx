@@ -18,6 +18,7 @@
 // VentricularFunction (cavity, sections, slabs, long axis, volume curve) and MyocardialStrainFilter (per
 // tetrahedron F, E, local-frame components, stress, segment means).
 
+#include "dbmStrainHelpers.h"
 #include "dbmTestHelpers.h"
 #include "itkCardiacPhantom.h"
 #include "itkLeftVentricleModelSource.h"
@@ -406,54 +407,24 @@ WithPositions(const ModelType * model, const std::vector<itk::Point<double, 3>> 
 }
 
 // The largest difference between the strain filter's per-segment means of Err, Ecc, Ell (the deformed model
-// against the reference) and the volume-weighted means of the phantom's exact Green-Lagrange strain at the
-// reference tetrahedra's barycentres, in the same local frame: over segments 1-16, and at the apical cap (17),
-// where the radial and circumferential directions turn about the axis within a tetrahedron.
+// against the reference, averaged as averageDeformation says) and the phantom's exact ones averaged the same way
+// (dbm_strain::ExactSegmentStrain): over segments 1-16, and at the apical cap (17), where the radial and
+// circumferential directions turn about the axis within a tetrahedron.
 std::array<double, 2>
 WorstSegmentMeanError(const ModelType * reference, const ModelType * deformed, const itk::CardiacPhantom * phantom,
-                      double phase)
+                      double phase, bool averageDeformation = false)
 {
   auto filter = itk::MyocardialStrainFilter::New();
   filter->SetInput(deformed);
   filter->SetReference(reference);
+  filter->SetAverageDeformationGradient(averageDeformation);
   filter->Update();
-  const auto                           frame = filter->GetLongAxis();
-  const Vector3                        el(frame.Direction[0], frame.Direction[1], frame.Direction[2]);
-  const Vector3                        c0(frame.Centre[0], frame.Centre[1], frame.Centre[2]);
-  std::map<int, std::array<double, 4>> exact; // volume-weighted Err, Ecc, Ell and volume per segment
-  const auto                           X = itk::TetrahedralMeshTopology::GetPositions(reference);
-  const auto                           tets = reference->GetTetrahedra();
-  for (itk::IdentifierType c = 0; c < tets.size(); ++c)
-  {
-    ModelType::PointType b;
-    b.Fill(0.0);
-    for (const auto v : tets[c])
-      for (unsigned int d = 0; d < 3; ++d)
-        b[d] += 0.25 * X[v][d];
-    const auto Eexact = phantom->GetGreenLagrangeStrain(b, phase);
-    Matrix3    E;
-    for (unsigned int i = 0; i < 3; ++i)
-      for (unsigned int j = 0; j < 3; ++j)
-        E(i, j) = Eexact(i, j);
-    const Vector3 bb(b[0], b[1], b[2]);
-    Vector3       er = (bb - c0) - el * el.dot(bb - c0);
-    er.normalize();
-    const Vector3 ec = el.cross(er);
-    const double  volume =
-      itk::TetrahedronGeometry::SignedVolume(X[tets[c][0]], X[tets[c][1]], X[tets[c][2]], X[tets[c][3]]);
-    auto & e = exact[reference->GetRegionLabel(c)];
-    e[0] += volume * er.dot(E * er);
-    e[1] += volume * ec.dot(E * ec);
-    e[2] += volume * el.dot(E * el);
-    e[3] += volume;
-  }
+  const auto            exact = dbm_strain::ExactSegmentStrain(reference, phantom, phase, averageDeformation);
   std::array<double, 2> worst{ { 0.0, 0.0 } };
   for (const auto & s : filter->GetSegmentMeans())
   {
-    const auto & e = exact[s.first];
-    const double d[3] = { s.second.Radial - e[0] / e[3],
-                          s.second.Circumferential - e[1] / e[3],
-                          s.second.Longitudinal - e[2] / e[3] };
+    const auto & e = exact.at(s.first);
+    const double d[3] = { s.second.Radial - e[0], s.second.Circumferential - e[1], s.second.Longitudinal - e[2] };
     for (const double x : d)
       worst[s.first == 17] = std::max(worst[s.first == 17], std::abs(x));
   }
@@ -464,25 +435,102 @@ WorstSegmentMeanError(const ModelType * reference, const ModelType * deformed, c
 TEST(MyocardialStrainFilter, ExactPhantomMotionGivesTheExactStrainToTheDiscretisationError)
 {
   // The phantom's model, each vertex moved by the phantom's exact map to end-systole: the piecewise-constant
-  // strain of the linear tetrahedra against the exact Green-Lagrange strain at the barycentres.
+  // strain of the linear tetrahedra against the exact Green-Lagrange strain at the barycentres, as the mean of the
+  // strain and as the strain of the mean deformation gradient.
   auto phantom = itk::CardiacPhantom::New();
   phantom->SetEllipticity(1.0);
   phantom->SetPapillaryMuscles(false);
   const double phase = phantom->GetEndSystolicPhase();
-  double       worstMean[2] = { 0.0, 0.0 };
-  for (const unsigned int refine : { 1u, 2u })
+  for (const bool averageDeformation : { false, true })
   {
-    const auto reference = PhantomReferenceModel(phantom, refine);
-    auto       x = itk::TetrahedralMeshTopology::GetPositions(reference);
-    for (auto & p : x)
-      p = phantom->MapToPhase(p, phase);
-    const auto worst = WorstSegmentMeanError(reference, WithPositions(reference, x), phantom, phase);
-    worstMean[refine - 1] = std::max(worst[0], worst[1]);
-    std::cout << "refinement " << refine << ": " << reference->GetNumberOfCells()
-              << " tetrahedra, largest segment-mean error " << worstMean[refine - 1] << std::endl;
+    double worstMean[2] = { 0.0, 0.0 };
+    for (const unsigned int refine : { 1u, 2u })
+    {
+      const auto reference = PhantomReferenceModel(phantom, refine);
+      auto       x = itk::TetrahedralMeshTopology::GetPositions(reference);
+      for (auto & p : x)
+        p = phantom->MapToPhase(p, phase);
+      const auto worst =
+        WorstSegmentMeanError(reference, WithPositions(reference, x), phantom, phase, averageDeformation);
+      worstMean[refine - 1] = std::max(worst[0], worst[1]);
+      std::cout << (averageDeformation ? "mean deformation" : "mean strain") << ", refinement " << refine << ": "
+                << reference->GetNumberOfCells() << " tetrahedra, largest segment-mean error " << worstMean[refine - 1]
+                << std::endl;
+    }
+    EXPECT_LT(worstMean[0], 0.02);
+    EXPECT_LT(worstMean[1], 0.75 * worstMean[0]); // first order: halving the size about halves the error
   }
-  EXPECT_LT(worstMean[0], 0.02);
-  EXPECT_LT(worstMean[1], 0.75 * worstMean[0]); // first order: halving the size about halves the error
+}
+
+TEST(MyocardialStrainFilter, TheMeanDeformationIsNotBiasedByRipples)
+{
+  // The generic model contracted about its axis (x -> c + lambda P (x - c) + (1 - P)(x - c), P the projection
+  // off the axis): a homogeneous strain, Err = Ecc = (lambda^2 - 1) / 2 and Ell = 0 in every tetrahedron and
+  // segment. Then rippled, each vertex moved radially by a (r / R) sin(12 theta + 0.3): no net motion over any whole
+  // number of ripples, and every AHA segment but the cap spans a whole number (2 or 3). The strain of the mean
+  // deformation stays at the contraction's; the mean of the strain gains about half the variance of the ripple's
+  // gradient (a k / R)^2 / 2 / 2, here 0.02-0.04, as stretch.
+  auto          model = GenericModel(24, 48);
+  const double  lambda = 0.9, a = 1.0, R = 30.0;
+  const double  exact = 0.5 * (lambda * lambda - 1.0);
+  const auto    axis = VF::ComputeLongAxis(model, itk::TetrahedralMeshTopology(model)); // the filter's frame
+  const Vector3 el(axis.Direction[0], axis.Direction[1], axis.Direction[2]);
+  const Vector3 c(axis.Centre[0], axis.Centre[1], axis.Centre[2]);
+  const Vector3 e1 = el.unitOrthogonal(), e2 = el.cross(e1);
+  const auto    contracted = [&](double amplitude) {
+    auto deformed = ModelType::New();
+    deformed->DeepCopy(model);
+    for (itk::IdentifierType v = 0; v < model->GetNumberOfPoints(); ++v)
+    {
+      const auto    p = model->GetPoint(v);
+      const Vector3 d = Vector3(p[0], p[1], p[2]) - c;
+      const Vector3 off = d - el * el.dot(d);
+      const double  r = off.norm(), theta = std::atan2(off.dot(e2), off.dot(e1));
+      Vector3       q = c + el * el.dot(d) + lambda * off;
+      if (r > 1e-9)
+        q += (amplitude * r / R * std::sin(12.0 * theta + 0.3)) * off / r;
+      deformed->SetPoint(v, ModelType::PointType(q.data()));
+    }
+    return deformed;
+  };
+  auto filter = itk::MyocardialStrainFilter::New();
+  filter->SetReference(model);
+  // Without the ripples every tetrahedron has the same local F, and the two averages agree, the fibre's too.
+  filter->SetInput(contracted(0.0));
+  filter->Update();
+  const auto meanStrain = filter->GetSegmentMeans();
+  filter->AverageDeformationGradientOn();
+  filter->Update();
+  for (const auto & s : filter->GetSegmentMeans())
+  {
+    const auto & m = meanStrain.at(s.first);
+    EXPECT_NEAR(s.second.Circumferential, m.Circumferential, 1e-12) << "segment " << s.first;
+    EXPECT_NEAR(s.second.Fibre, m.Fibre, 1e-12) << "segment " << s.first;
+    EXPECT_LT(s.second.Fibre, 0.5 * exact) << "segment " << s.first; // fibres run mostly round the wall
+  }
+  filter->SetInput(contracted(a));
+  double worst[2] = { 0.0, 0.0 }, leastBias = 1.0;
+  for (const bool averageDeformation : { false, true })
+  {
+    filter->SetAverageDeformationGradient(averageDeformation);
+    filter->Update();
+    for (const auto & s : filter->GetSegmentMeans())
+    {
+      if (s.first == 17)
+        continue;
+      const double errors[3] = { s.second.Radial - exact, s.second.Circumferential - exact, s.second.Longitudinal };
+      for (const double e : errors)
+        worst[averageDeformation] = std::max(worst[averageDeformation], std::abs(e));
+      if (!averageDeformation)
+        leastBias = std::min(leastBias, s.second.Circumferential - exact);
+    }
+    std::cout << (averageDeformation ? "mean deformation" : "mean strain") << ": worst segment error "
+              << worst[averageDeformation] << " (exact Err = Ecc = " << exact << ", Ell = 0), GCS "
+              << filter->GetGlobalMeans().Circumferential << std::endl;
+  }
+  EXPECT_GT(leastBias, 0.01); // every segment's mean of the strain reads the ripples as stretch
+  EXPECT_LT(worst[1], 0.005);
+  EXPECT_NEAR(filter->GetGlobalMeans().Circumferential, exact, 0.005);
 }
 
 TEST(TensorMassStiffness, ElasticWallBetweenExactSurfacesGivesTheExactSegmentStrain)

@@ -133,6 +133,14 @@ public:
   itkSetMacro(NormalizeSliceIntensities, bool);
   itkGetConstMacro(NormalizeSliceIntensities, bool);
   itkBooleanMacro(NormalizeSliceIntensities);
+  /** Segment and global strains (GLS, GCS, GRS) as the strain of the mean local deformation gradient (on, the
+   * default) or the mean of the per-tetrahedron strain (off); MyocardialStrainFilter::AverageDeformationGradient.
+   * A fit that follows noisy edges ripples, and the mean of the strain then reads stretch where the wall
+   * contracts: on Sunnybrook SCD0000201, GCS +1.9 % and GLS +6.4 % at ES with the mean of the strain. Used by
+   * Quantify(). */
+  itkSetMacro(AverageDeformationGradient, bool);
+  itkGetConstMacro(AverageDeformationGradient, bool);
+  itkBooleanMacro(AverageDeformationGradient);
   /** The scales the fit's sequence was divided by, one per slice (empty when not normalised); set by Initialize(). */
   const std::vector<double> &
   GetSliceIntensityScales() const
@@ -255,6 +263,7 @@ private:
   bool                                    m_SlabPartialVolume{ false };
   double                                  m_MatchReuseDistance{ 0.0 };
   bool                                    m_NormalizeSliceIntensities{ true };
+  bool                                    m_AverageDeformationGradient{ true };
   ModelType::ConstPointer                 m_StartModel;
   int                                     m_StartFrame{ -1 };
   typename InitializerType::Pointer       m_Initializer;

@@ -260,6 +260,7 @@ CardiacMotionAnalyzer<TSequence>::Quantify()
     strain->SetInput(m_Tracker->GetOutput(t));
     strain->SetReference(m_Tracker->GetOutput(ed));
     strain->SetMaterials(m_Tracker->GetModifiableDeformableFilter()->GetMaterials());
+    strain->SetAverageDeformationGradient(m_AverageDeformationGradient);
     strain->Update();
     m_Models[t] = strain->GetOutput();
     m_Models[t]->DisconnectPipeline();
@@ -382,6 +383,7 @@ CardiacMotionAnalyzer<TSequence>::PrintSelf(std::ostream & os, Indent indent) co
   os << indent << "SlabPartialVolume: " << m_SlabPartialVolume << std::endl;
   os << indent << "MatchReuseDistance: " << m_MatchReuseDistance << " mm" << std::endl;
   os << indent << "NormalizeSliceIntensities: " << m_NormalizeSliceIntensities << std::endl;
+  os << indent << "AverageDeformationGradient: " << m_AverageDeformationGradient << std::endl;
   os << indent << "SliceIntensityScales: " << m_Normalization->GetScales() << std::endl;
   os << indent << "StartModel: " << (m_StartModel ? "given" : "generic, fitted to the start frame") << std::endl;
   os << indent << "StartFrame: " << m_StartFrame << std::endl;

@@ -49,7 +49,15 @@ namespace itk
  *   in the units of the material's moduli) and its fibre component a^T sigma a ("FibreStress").
  *
  * Means: volume-weighted (reference volumes) over each RegionLabel (the AHA segments of an LV model) and over
- * the whole myocardium (GLS, GCS, GRS when multiplied by 100), available after Update. The output is the
+ * the whole myocardium (GLS, GCS, GRS when multiplied by 100), available after Update. By default the mean of
+ * the per-tetrahedron components. With AverageDeformationGradient on, the strain of the mean deformation instead:
+ * each tetrahedron's F in its local frame, Q^T F Q with Q = [e_r e_c e_l], averaged over the segment, and the
+ * Green-Lagrange strain of that mean (the fibre value: the mean over the tetrahedra of a^T E a, with that strain
+ * and each one's fibre). E is quadratic in F, so the mean of the strain also holds half the variance of F. A
+ * wall that follows a noisy edge ripples, and then its strain is biased towards stretch even where the
+ * segment as a whole contracts. The mean deformation averages the ripples out, because they carry no net
+ * motion. Measured on SCD0000201 at ES, the mean-of-strain GCS is +1.9 %, although every mid-ventricular
+ * ring of the fit shrinks by 7-13 %. The output is the
  * deformed model with every array kept and the arrays above added. Errors: a reference with another number
  * of vertices or tetrahedra, other connectivity, or an inverted or degenerate reference tetrahedron; a
  * MaterialId outside the table; a reference without a tagged LV endocardium and basal rim.
@@ -103,6 +111,11 @@ public:
   SetDirection(const VectorType & direction);
   itkGetConstMacro(Direction, VectorType);
 
+  /** Segment and global values as the strain of the mean local deformation gradient (on) or the mean of the
+   * per-tetrahedron strain (off, the default); the per-tetrahedron arrays are the same either way. */
+  itkSetMacro(AverageDeformationGradient, bool);
+  itkGetConstMacro(AverageDeformationGradient, bool);
+  itkBooleanMacro(AverageDeformationGradient);
   /** Volume-weighted means of the strain components (fractions, not percent). */
   struct StrainMeans
   {
@@ -145,6 +158,7 @@ protected:
 private:
   std::vector<Material>         m_Materials{ Material::Isotropic(1.0, 0.3) };
   VectorType                    m_Direction;
+  bool                          m_AverageDeformationGradient{ false };
   std::map<int, StrainMeans>    m_SegmentMeans;
   StrainMeans                   m_GlobalMeans;
   VentricularFunction::LongAxis m_LongAxis;
