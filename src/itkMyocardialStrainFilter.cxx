@@ -114,13 +114,18 @@ MyocardialStrainFilter::GenerateData()
   const auto toVector = [](const BiomechanicalModel::PointType & p) { return Vector3(p[0], p[1], p[2]); };
   m_SegmentMeans.clear();
   m_GlobalMeans = StrainMeans();
-  // Fibre means are over the tetrahedra that have a fibre.
-  double                fibreVolume = 0.0;
-  std::map<int, double> segmentFibreVolume;
-  // For AverageDeformationGradient: per segment and over all, the volume-weighted sum of Q^T F Q; and each fibred
-  // tetrahedron's segment, volume and fibre in its local frame.
-  std::map<int, Matrix3> segmentGradient;
-  Matrix3                globalGradient = Matrix3::Zero();
+  // Per segment and over all: the volume-weighted sums of the averaged local quantity, Q^T E Q (the mean of the
+  // strain) or Q^T F Q (AverageDeformationGradient), and of the fibre strain over the tetrahedra with a fibre. With
+  // AverageDeformationGradient the fibre value needs the segment's strain first: each fibred tetrahedron's segment,
+  // volume and fibre in its local frame are kept for it.
+  struct Sum
+  {
+    Matrix3 Local{ Matrix3::Zero() };
+    double  Fibre{ 0.0 };
+    double  FibreVolume{ 0.0 };
+  };
+  std::map<int, Sum> sums;
+  Sum                all;
   struct LocalFibre
   {
     int     Segment;
@@ -184,71 +189,53 @@ MyocardialStrainFilter::GenerateData()
     Q.col(0) = er;
     Q.col(1) = ec;
     Q.col(2) = axis;
-    const Matrix3 local = Q.transpose() * F * Q;
-    segmentGradient.emplace(label, Matrix3::Zero()).first->second += volume * local;
-    globalGradient += volume * local;
-    if (fibreNorm > 0.0)
+    const Matrix3 local = Q.transpose() * (m_AverageDeformationGradient ? F : E) * Q;
+    for (Sum * sum : { &sums[label], &all })
+    {
+      sum->Local += volume * local;
+      if (fibreNorm > 0.0)
+      {
+        sum->Fibre += m_AverageDeformationGradient ? 0.0 : volume * fibreStrain(c);
+        sum->FibreVolume += volume;
+      }
+    }
+    if (fibreNorm > 0.0 && m_AverageDeformationGradient)
     {
       localFibres.push_back({ label, volume, Q.transpose() * a });
     }
-
-    StrainMeans & segment = m_SegmentMeans[label];
-    for (StrainMeans * m : { &segment, &m_GlobalMeans })
+    for (StrainMeans * m : { &m_SegmentMeans[label], &m_GlobalMeans })
     {
-      m->Radial += volume * radial(c);
-      m->Circumferential += volume * circumferential(c);
-      m->Longitudinal += volume * longitudinal(c);
       m->Volume += volume;
       ++m->Tetrahedra;
     }
-    if (fibreNorm > 0.0)
-    {
-      segment.Fibre += volume * fibreStrain(c);
-      m_GlobalMeans.Fibre += volume * fibreStrain(c);
-      fibreVolume += volume;
-      segmentFibreVolume[label] += volume;
-    }
   }
-  if (m_AverageDeformationGradient)
+  // Each segment's strain in its local frame: the mean, or the strain of the mean deformation.
+  const auto strainOf = [this](const StrainMeans & m, const Sum & sum) {
+    const Matrix3 mean = sum.Local / m.Volume;
+    return m_AverageDeformationGradient ? Matrix3(0.5 * (mean.transpose() * mean - Matrix3::Identity())) : mean;
+  };
+  std::map<int, Matrix3> segmentStrain;
+  for (const auto & s : m_SegmentMeans)
   {
-    const auto strainOf = [](const Matrix3 & sum, double volume) {
-      const Matrix3 mean = sum / volume;
-      return Matrix3(0.5 * (mean.transpose() * mean - Matrix3::Identity()));
-    };
-    std::map<int, Matrix3> segmentStrain;
-    for (auto & s : m_SegmentMeans)
-    {
-      segmentStrain[s.first] = strainOf(segmentGradient[s.first], s.second.Volume);
-    }
-    const Matrix3 globalStrain = strainOf(globalGradient, m_GlobalMeans.Volume);
-    const auto    assign = [](StrainMeans & m, const Matrix3 & E) {
-      m.Radial = m.Volume * E(0, 0);
-      m.Circumferential = m.Volume * E(1, 1);
-      m.Longitudinal = m.Volume * E(2, 2);
-      m.Fibre = 0.0;
-    };
-    for (auto & s : m_SegmentMeans)
-    {
-      assign(s.second, segmentStrain[s.first]);
-    }
-    assign(m_GlobalMeans, globalStrain);
-    for (const auto & f : localFibres)
-    {
-      m_SegmentMeans[f.Segment].Fibre += f.Volume * f.Direction.dot(segmentStrain[f.Segment] * f.Direction);
-      m_GlobalMeans.Fibre += f.Volume * f.Direction.dot(globalStrain * f.Direction);
-    }
+    segmentStrain[s.first] = strainOf(s.second, sums[s.first]);
   }
-  const auto normalise = [](StrainMeans & m, double withFibre) {
-    m.Radial /= m.Volume;
-    m.Circumferential /= m.Volume;
-    m.Longitudinal /= m.Volume;
-    m.Fibre = withFibre > 0.0 ? m.Fibre / withFibre : 0.0;
+  const Matrix3 globalStrain = strainOf(m_GlobalMeans, all);
+  for (const auto & f : localFibres) // AverageDeformationGradient: a^T E a with the segment's strain
+  {
+    sums[f.Segment].Fibre += f.Volume * f.Direction.dot(segmentStrain[f.Segment] * f.Direction);
+    all.Fibre += f.Volume * f.Direction.dot(globalStrain * f.Direction);
+  }
+  const auto finish = [](StrainMeans & m, const Matrix3 & strainOfSegment, const Sum & sum) {
+    m.Radial = strainOfSegment(0, 0);
+    m.Circumferential = strainOfSegment(1, 1);
+    m.Longitudinal = strainOfSegment(2, 2);
+    m.Fibre = sum.FibreVolume > 0.0 ? sum.Fibre / sum.FibreVolume : 0.0;
   };
   for (auto & s : m_SegmentMeans)
   {
-    normalise(s.second, segmentFibreVolume[s.first]);
+    finish(s.second, segmentStrain[s.first], sums[s.first]);
   }
-  normalise(m_GlobalMeans, fibreVolume);
+  finish(m_GlobalMeans, globalStrain, all);
 }
 
 void

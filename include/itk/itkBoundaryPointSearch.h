@@ -275,6 +275,15 @@ private:
     }
     return along;
   }
+  // A surface vertex's search extent (mm, with the call's extent scale) and match weight: its surface's parameters
+  // times its region's scales.
+  struct VertexReach
+  {
+    double Extent;
+    double Weight;
+  };
+  VertexReach
+  GetVertexReach(const Target & target, SizeValueType s, double callExtentScale) const;
   // The square of the image's sampling spacing along n, sum_i (n . d_i)^2 h_i^2.
   static double
   SquaredSpacingAlong(const ImageType * image, const VectorType & n)

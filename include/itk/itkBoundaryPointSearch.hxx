@@ -163,17 +163,26 @@ BoundaryPointSearch<TImage>::Search(const Target & target, const std::vector<Poi
 }
 
 template <typename TImage>
-double
-BoundaryPointSearch<TImage>::GetExtent(const Target & target, SizeValueType s, double callExtentScale) const
+auto
+BoundaryPointSearch<TImage>::GetVertexReach(const Target & target, SizeValueType s, double callExtentScale) const
+  -> VertexReach
 {
   const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
-  double                    extentScale = m_ExtentScale * callExtentScale;
+  double                    extentScale = m_ExtentScale * callExtentScale, weight = p.Weight;
   const auto                region = m_Regions.find(target.VertexRegion[s]);
   if (region != m_Regions.end())
   {
     extentScale *= region->second.ExtentScale;
+    weight *= region->second.Weight;
   }
-  return p.Extent * extentScale;
+  return { p.Extent * extentScale, weight };
+}
+
+template <typename TImage>
+double
+BoundaryPointSearch<TImage>::GetExtent(const Target & target, SizeValueType s, double callExtentScale) const
+{
+  return this->GetVertexReach(target, s, callExtentScale).Extent;
 }
 
 template <typename TImage>
@@ -346,13 +355,8 @@ BoundaryPointSearch<TImage>::SearchVertices(const Target & target, const std::ve
   const auto search = [&](SizeValueType s, Scratch & scratch) {
     const IdentifierType      v = target.SurfaceVertices[s];
     const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
-    double                    weight = p.Weight;
-    const auto                region = m_Regions.find(target.VertexRegion[s]);
-    if (region != m_Regions.end())
-    {
-      weight *= region->second.Weight;
-    }
-    const double extent = this->GetExtent(target, s, callExtentScale);
+    const auto                reach = this->GetVertexReach(target, s, callExtentScale);
+    const double              extent = reach.Extent, weight = reach.Weight;
     if (!(extent > 0.0) || !(weight > 0.0) || normals[v].GetSquaredNorm() == 0.0)
     {
       return;
@@ -664,17 +668,10 @@ BoundaryPointSearch<TImage>::GetMaximumWeight(const Target & target) const
   double largest = 0.0;
   for (SizeValueType s = 0; s < target.SurfaceVertices.size(); ++s)
   {
-    const SurfaceParameters & p = m_Surface[static_cast<unsigned int>(target.VertexSurface[s])];
-    double                    extent = p.Extent * m_ExtentScale, weight = p.Weight;
-    const auto                region = m_Regions.find(target.VertexRegion[s]);
-    if (region != m_Regions.end())
+    const auto reach = this->GetVertexReach(target, s, 1.0);
+    if (reach.Extent > 0.0)
     {
-      extent *= region->second.ExtentScale;
-      weight *= region->second.Weight;
-    }
-    if (extent > 0.0)
-    {
-      largest = std::max(largest, weight);
+      largest = std::max(largest, reach.Weight);
     }
   }
   return largest;
