@@ -1196,3 +1196,120 @@ TEST(TensorMassDeformableMeshFilter, ComposesWithTheOtherStagesInOneStreamedPipe
   streamer->Update();
   expect(2, 4, 5, 36, "a change of the image");
 }
+
+namespace
+{
+// The printed parameters of an object: its text from each marker to the next (or to the end), without the lines
+// that differ between objects by nature (addresses, times, inputs, results).
+std::string
+PrintedParameters(const itk::Object * object, const std::vector<std::pair<std::string, std::string>> & sections)
+{
+  std::ostringstream printed;
+  object->Print(printed);
+  const std::string text = printed.str();
+  std::string       kept;
+  for (const auto & section : sections)
+  {
+    const auto from = text.find(section.first);
+    EXPECT_NE(from, std::string::npos) << section.first;
+    const auto to = section.second.empty() ? text.size() : text.find(section.second, from);
+    EXPECT_NE(to, std::string::npos) << section.second;
+    if (from != std::string::npos && to != std::string::npos)
+      kept += text.substr(from, to - from);
+  }
+  return kept;
+}
+} // namespace
+
+TEST(TensorMassDeformableMeshFilter, CloneKeepsEveryParameter)
+{
+  using Surface = FilterType::SearchType::SurfaceClass;
+  auto filter = FilterType::New();
+  filter->SetMaterials({ FilterType::Material::Isotropic(2.0, 0.4), FilterType::Material::Isotropic(3.0, 0.2) });
+  filter->SetRegionScale(3, { 0.5, 2.0 });
+  filter->SetRestPositions(std::vector<itk::BiomechanicalModel::PointType>(5));
+  filter->SetCollapseReferencePositions(std::vector<itk::BiomechanicalModel::PointType>(6));
+  filter->SetFixedVertices({ 1, 2, 3 });
+  filter->SetExternalForces(Forces(7));
+  itk::BiomechanicalModel::PointType point;
+  point[0] = 1.5;
+  point[1] = -2.0;
+  point[2] = 3.25;
+  itk::Vector<double, 3> normal;
+  normal[0] = 0.0;
+  normal[1] = 0.6;
+  normal[2] = 0.8;
+  filter->SetBasePlane(point, normal);
+  filter->SetBasePlaneWeight(0.7);
+  filter->SetApexPlane(point + normal, normal);
+  filter->SetApexPlaneWeight(0.3);
+  filter->SetSolverMode(FilterType::SolverModeType::Static);
+  filter->SetPreconditioning(false);
+  filter->SetDensity(1.7);
+  filter->SetDamping(0.2);
+  filter->SetTimeStep(0.05);
+  filter->SetExternalWeight(0.12);
+  filter->SetFinalExtentScale(0.4);
+  filter->SetMaximumNumberOfIterations(123);
+  filter->SetConvergenceTolerance(2e-3);
+  filter->SetConvergenceWindow(4);
+  filter->SetVelocityQuench(true);
+  filter->SetMatchFlipDamping(true);
+  filter->SetMaximumMotionTolerance(0.01);
+  filter->SetNumberOfRestShapeUpdates(3);
+  filter->SetSearchInterval(2);
+  filter->SetMatchReuseDistance(0.05);
+  filter->SetNumberOfWorkUnits(1);
+  auto * search = filter->GetModifiableBoundarySearch();
+  auto   endocardium = search->GetSurfaceParameters(Surface::EndocardiumLV);
+  endocardium.Extent = 7.0;
+  endocardium.InsideMinimum = 10.0;
+  endocardium.InsideMaximum = 90.0;
+  endocardium.GradientThreshold = 4.0;
+  endocardium.GradientSign = -1;
+  endocardium.Weight = 0.8;
+  endocardium.NeighbourhoodTolerance = 2.5;
+  endocardium.SlabBeyondLevel = 200.0;
+  endocardium.SlabInsideLevel = 80.0;
+  search->SetSurfaceParameters(Surface::EndocardiumLV, endocardium);
+  search->SetRegionParameters(17, { 0.0, 0.5 });
+  search->SetExtentScale(0.9);
+  search->SetProfileStep(0.25);
+  search->SetProfileSmoothing(0.75);
+  search->SetAnisotropyWeighting(false);
+  search->SetMinimumWallThickness(3.0);
+  search->SetSlabMinimumCosine(0.5);
+  search->SetSlabWeight(0.25);
+  search->SetInsideOffset(2.0);
+
+  const std::vector<std::pair<std::string, std::string>> sections{ { "SolverMode:", "Last run:" },
+                                                                   { "EndocardiumLV:", "" } };
+  const auto                                             clone = filter->Clone();
+  const auto                                             expected = PrintedParameters(filter, sections);
+  EXPECT_EQ(PrintedParameters(clone, sections), expected);
+  // The printout shows every changed parameter: a default filter prints differently.
+  EXPECT_NE(PrintedParameters(FilterType::New(), sections), expected);
+  EXPECT_EQ(clone->GetNumberOfWorkUnits(), 1u);
+  // Its own search: changing the clone's leaves the original's.
+  EXPECT_NE(clone->GetModifiableBoundarySearch(), filter->GetModifiableBoundarySearch());
+  clone->GetModifiableBoundarySearch()->SetSlabWeight(1.0);
+  EXPECT_EQ(filter->GetModifiableBoundarySearch()->GetSlabWeight(), 0.25);
+  // The registration likewise.
+  auto registration = RegistrationType::New();
+  registration->SetCriterion(RegistrationType::CriterionType::LeastSquares);
+  registration->SetFinalStage(RegistrationType::StageType::Similarity);
+  registration->SetMaximumIterationsPerStage(17);
+  registration->SetConvergenceTolerance(0.01);
+  registration->SetStageExtentScale(RegistrationType::StageType::Similarity, 0.7);
+  registration->SetBasePlane(point, normal);
+  registration->SetBasePlaneWeight(0.4);
+  registration->SetApexPlane(point + normal, normal);
+  registration->SetApexPlaneWeight(0.6);
+  registration->GetModifiableBoundarySearch()->SetMinimumWallThickness(2.5);
+  const std::vector<std::pair<std::string, std::string>> registrationSections{ { "Criterion:", "InitialTransform:" },
+                                                                               { "StageExtentScale:", "Last run:" },
+                                                                               { "EndocardiumLV:", "" } };
+  const auto registrationExpected = PrintedParameters(registration, registrationSections);
+  EXPECT_EQ(PrintedParameters(registration->Clone(), registrationSections), registrationExpected);
+  EXPECT_NE(PrintedParameters(RegistrationType::New(), registrationSections), registrationExpected);
+}

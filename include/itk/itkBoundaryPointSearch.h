@@ -262,6 +262,9 @@ protected:
   ~BoundaryPointSearch() override = default;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Clone(): a new search with the same parameters. */
+  LightObject::Pointer
+  InternalClone() const override;
 
 private:
   // n . the image's axis (a column of its direction): the one place the search projects a normal on the grid.

@@ -678,6 +678,30 @@ BoundaryPointSearch<TImage>::GetMaximumWeight(const Target & target) const
 }
 
 template <typename TImage>
+LightObject::Pointer
+BoundaryPointSearch<TImage>::InternalClone() const
+{
+  LightObject::Pointer created = Superclass::InternalClone();
+  auto *               clone = dynamic_cast<Self *>(created.GetPointer());
+  if (clone == nullptr)
+  {
+    itkExceptionMacro("the clone is not a " << this->GetNameOfClass());
+  }
+  clone->m_Surface = m_Surface;
+  clone->m_Regions = m_Regions;
+  clone->m_ExtentScale = m_ExtentScale;
+  clone->m_ProfileStep = m_ProfileStep;
+  clone->m_ProfileSmoothing = m_ProfileSmoothing;
+  clone->m_AnisotropyWeighting = m_AnisotropyWeighting;
+  clone->m_AutomaticSmoothingFactor = m_AutomaticSmoothingFactor;
+  clone->m_InsideOffset = m_InsideOffset;
+  clone->m_MinimumWallThickness = m_MinimumWallThickness;
+  clone->m_SlabMinimumCosine = m_SlabMinimumCosine;
+  clone->m_SlabWeight = m_SlabWeight;
+  return created;
+}
+
+template <typename TImage>
 void
 BoundaryPointSearch<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {

@@ -196,6 +196,10 @@ protected:
   GenerateData() override;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Clone(): a new registration with the same parameters (its boundary search cloned, the same number of work
+   * units), without inputs (the initial transform included) or the results of a run. */
+  LightObject::Pointer
+  InternalClone() const override;
 
 private:
   typename SearchType::Pointer m_BoundarySearch;

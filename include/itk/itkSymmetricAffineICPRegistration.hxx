@@ -339,6 +339,34 @@ SymmetricAffineICPRegistration<TImage>::GetMTime() const
 }
 
 template <typename TImage>
+LightObject::Pointer
+SymmetricAffineICPRegistration<TImage>::InternalClone() const
+{
+  LightObject::Pointer created = Superclass::InternalClone();
+  auto *               clone = dynamic_cast<Self *>(created.GetPointer());
+  if (clone == nullptr)
+  {
+    itkExceptionMacro("the clone is not a " << this->GetNameOfClass());
+  }
+  clone->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  clone->m_BoundarySearch = m_BoundarySearch->Clone();
+  clone->m_Criterion = m_Criterion;
+  clone->m_FinalStage = m_FinalStage;
+  clone->m_MaximumIterationsPerStage = m_MaximumIterationsPerStage;
+  clone->m_ConvergenceTolerance = m_ConvergenceTolerance;
+  clone->m_StageExtentScale = m_StageExtentScale;
+  clone->m_HasBasePlane = m_HasBasePlane;
+  clone->m_BasePlanePoint = m_BasePlanePoint;
+  clone->m_BasePlaneNormal = m_BasePlaneNormal;
+  clone->m_BasePlaneWeight = m_BasePlaneWeight;
+  clone->m_HasApexPlane = m_HasApexPlane;
+  clone->m_ApexPlanePoint = m_ApexPlanePoint;
+  clone->m_ApexPlaneNormal = m_ApexPlaneNormal;
+  clone->m_ApexPlaneWeight = m_ApexPlaneWeight;
+  return created;
+}
+
+template <typename TImage>
 void
 SymmetricAffineICPRegistration<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {

@@ -328,6 +328,10 @@ protected:
   GenerateData() override;
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
+  /** Clone(): a new filter with the same parameters (its boundary search cloned, the same number of work units),
+   * without inputs or the results of a run; TemporalMeshTracker's ConcurrentPasses fit with clones. */
+  LightObject::Pointer
+  InternalClone() const override;
 
 private:
   // The solver's state is Eigen's (the stiffness blocks are 3x3 matrices); the public types are ITK's.

@@ -793,6 +793,51 @@ TensorMassDeformableMeshFilter<TImage>::GetMTime() const
 }
 
 template <typename TImage>
+LightObject::Pointer
+TensorMassDeformableMeshFilter<TImage>::InternalClone() const
+{
+  LightObject::Pointer created = Superclass::InternalClone();
+  auto *               clone = dynamic_cast<Self *>(created.GetPointer());
+  if (clone == nullptr)
+  {
+    itkExceptionMacro("the clone is not a " << this->GetNameOfClass());
+  }
+  clone->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  clone->m_BoundarySearch = m_BoundarySearch->Clone();
+  clone->m_Materials = m_Materials;
+  clone->m_RegionScales = m_RegionScales;
+  clone->m_RestPositions = m_RestPositions;
+  clone->m_CollapseReferencePositions = m_CollapseReferencePositions;
+  clone->m_FixedVertices = m_FixedVertices;
+  clone->m_FixedForces = m_FixedForces;
+  clone->m_SolverMode = m_SolverMode;
+  clone->m_Preconditioning = m_Preconditioning;
+  clone->m_Density = m_Density;
+  clone->m_Damping = m_Damping;
+  clone->m_TimeStep = m_TimeStep;
+  clone->m_ExternalWeight = m_ExternalWeight;
+  clone->m_FinalExtentScale = m_FinalExtentScale;
+  clone->m_MaximumNumberOfIterations = m_MaximumNumberOfIterations;
+  clone->m_ConvergenceTolerance = m_ConvergenceTolerance;
+  clone->m_MaximumMotionTolerance = m_MaximumMotionTolerance;
+  clone->m_ConvergenceWindow = m_ConvergenceWindow;
+  clone->m_VelocityQuench = m_VelocityQuench;
+  clone->m_MatchFlipDamping = m_MatchFlipDamping;
+  clone->m_SearchInterval = m_SearchInterval;
+  clone->m_MatchReuseDistance = m_MatchReuseDistance;
+  clone->m_HasBasePlane = m_HasBasePlane;
+  clone->m_BasePlanePoint = m_BasePlanePoint;
+  clone->m_BasePlaneNormal = m_BasePlaneNormal;
+  clone->m_BasePlaneWeight = m_BasePlaneWeight;
+  clone->m_HasApexPlane = m_HasApexPlane;
+  clone->m_ApexPlanePoint = m_ApexPlanePoint;
+  clone->m_ApexPlaneNormal = m_ApexPlaneNormal;
+  clone->m_ApexPlaneWeight = m_ApexPlaneWeight;
+  clone->m_NumberOfRestShapeUpdates = m_NumberOfRestShapeUpdates;
+  return created;
+}
+
+template <typename TImage>
 void
 TensorMassDeformableMeshFilter<TImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
