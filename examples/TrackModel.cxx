@@ -117,8 +117,15 @@ main(int argc, char * argv[])
     analyzer->SetStartFrame(startFrame);
     analyzer->Initialize();
     auto * tracker = analyzer->GetModifiableTracker();
+    // The two passes run at once (TemporalMeshTracker::ConcurrentPasses), so their frames interleave.
     tracker->AddObserver(itk::IterationEvent(), [tracker](const itk::EventObject &) {
-      std::cerr << "track: frame " << tracker->GetCurrentFrame() << "\n";
+      using Pass = dbm_example::AnalyzerType::TrackerType::PassType;
+      const Pass pass = tracker->GetCurrentPass();
+      std::cerr << "track: "
+                << (pass == Pass::StartFrameFit ? "start frame"
+                    : pass == Pass::Forward     ? "forward"
+                                                : "backward")
+                << ", frame " << tracker->GetCurrentFrame() << "\n";
     });
     analyzer->Track();
     analyzer->Quantify();

@@ -60,6 +60,23 @@ protected:
   }
 };
 
+// The study with one frame damaged: every voxel of it set to value, or only those of column 5.
+SequenceType::Pointer
+Damaged(const SequenceType * study, unsigned int frame, float value, bool wholeFrame)
+{
+  auto damaged = SequenceType::New();
+  damaged->CopyInformation(study);
+  damaged->SetRegions(study->GetLargestPossibleRegion());
+  damaged->Allocate();
+  itk::ImageRegionConstIterator<SequenceType>     from(study, damaged->GetLargestPossibleRegion());
+  itk::ImageRegionIteratorWithIndex<SequenceType> to(damaged, damaged->GetLargestPossibleRegion());
+  for (; !to.IsAtEnd(); ++to, ++from)
+    to.Set(to.GetIndex()[3] == static_cast<itk::IndexValueType>(frame) && (wholeFrame || to.GetIndex()[0] == 5)
+             ? value
+             : from.Get());
+  return damaged;
+}
+
 // A quick tracker on the SPECT phantom (8 frames of 64^3): few steps, the same for every run.
 TrackerType::Pointer
 QuickTracker(const SequenceType * sequence, const itk::CardiacPhantom * phantom)
@@ -208,19 +225,114 @@ TEST(TemporalMeshTracker, EventsAbortAndErrorsNameTheFrame)
   source->UpdateLargestPossibleRegion();
   for (const float value : { 0.0f, std::numeric_limits<float>::quiet_NaN() })
   {
-    auto damaged = SequenceType::New();
-    damaged->CopyInformation(source->GetOutput());
-    damaged->SetRegions(source->GetOutput()->GetLargestPossibleRegion());
-    damaged->Allocate();
-    itk::ImageRegionConstIterator<SequenceType>     from(source->GetOutput(), damaged->GetLargestPossibleRegion());
-    itk::ImageRegionIteratorWithIndex<SequenceType> to(damaged, damaged->GetLargestPossibleRegion());
-    for (; !to.IsAtEnd(); ++to, ++from)
-      to.Set(to.GetIndex()[3] == 2 && (value == 0.0f || to.GetIndex()[0] == 5) ? value : from.Get());
-    auto damagedTracker = QuickTracker(damaged, source->GetModifiablePhantom());
+    auto damagedTracker =
+      QuickTracker(Damaged(source->GetOutput(), 2, value, value == 0.0f), source->GetModifiablePhantom());
     text = dbm_test::ExceptionText([&] { damagedTracker->Update(); });
     EXPECT_NE(text.find(value == 0.0f ? "frame 2 is blank (every pixel 0): a phase is missing"
                                       : "frame 2 has the non-finite value nan at voxel 5"),
               std::string::npos)
       << text;
   }
+}
+
+TEST(TemporalMeshTracker, ConcurrentPassesGiveTheSequentialResultBitForBit)
+{
+  auto source = SequenceSourceType::New();
+  source->SetGridPreset(SequenceSourceType::GridPresetType::SPECT64);
+  source->SetNoise(SequenceSourceType::NoiseType::Gaussian);
+  // Settings beyond the defaults on both stages, so that a clone that missed one would show.
+  const auto configure = [&](TrackerType * tracker) {
+    tracker->GlobalRegistrationOn();
+    tracker->GetModifiableRegistration()->SetConvergenceTolerance(0.02);
+    auto * deform = tracker->GetModifiableDeformableFilter();
+    deform->SetDamping(0.1);
+    deform->VelocityQuenchOn();
+    deform->MatchFlipDampingOn();
+    deform->SetConvergenceWindow(3);
+    deform->SetNumberOfRestShapeUpdates(1);
+    deform->SetExternalWeight(0.15);
+    deform->GetModifiableBoundarySearch()->SetMinimumWallThickness(2.0);
+  };
+  auto sequential = QuickTracker(source->GetOutput(), source->GetModifiablePhantom());
+  configure(sequential);
+  // One after the other, every fit is the owned filter's: its own count, summed, is the tracker's.
+  itk::SizeValueType searched = 0;
+  auto *             owned = sequential->GetModifiableDeformableFilter();
+  owned->AddObserver(itk::EndEvent(),
+                     [owned, &searched](const itk::EventObject &) { searched += owned->GetNumberOfVertexSearches(); });
+  sequential->Update();
+  EXPECT_EQ(sequential->GetNumberOfVertexSearches(), searched);
+  EXPECT_GT(searched, 0u);
+  auto concurrent = QuickTracker(source->GetOutput(), source->GetModifiablePhantom());
+  configure(concurrent);
+  concurrent->ConcurrentPassesOn();
+  std::vector<std::pair<TrackerType::PassType, unsigned int>> events;
+  std::vector<float>                                          progress;
+  const TrackerType *                                         observed = concurrent;
+  concurrent->AddObserver(itk::IterationEvent(), [observed, &events](const itk::EventObject &) {
+    events.emplace_back(observed->GetCurrentPass(), observed->GetCurrentFrame());
+  });
+  concurrent->AddObserver(itk::ProgressEvent(), [observed, &progress](const itk::EventObject &) {
+    progress.push_back(observed->GetProgress());
+  });
+  concurrent->Update();
+
+  const unsigned int N = 8;
+  double             moved = 0.0;
+  for (unsigned int t = 0; t < N; ++t)
+  {
+    ASSERT_EQ(concurrent->GetOutput(t)->GetNumberOfPoints(), sequential->GetOutput(t)->GetNumberOfPoints());
+    double worst = 0.0;
+    for (itk::IdentifierType v = 0; v < concurrent->GetOutput(t)->GetNumberOfPoints(); ++v)
+    {
+      worst = std::max(
+        worst, concurrent->GetOutput(t)->GetPoint(v).EuclideanDistanceTo(sequential->GetOutput(t)->GetPoint(v)));
+      moved = std::max(
+        moved, concurrent->GetOutput(t)->GetPoint(v).EuclideanDistanceTo(concurrent->GetOutput(0)->GetPoint(v)));
+    }
+    EXPECT_EQ(worst, 0.0) << "frame " << t;
+  }
+  EXPECT_GT(moved, 1.0); // the model moves through the cycle: equal results are not two copies of the input
+  EXPECT_EQ(concurrent->GetIterationsPerFrame(), sequential->GetIterationsPerFrame());
+  EXPECT_EQ(concurrent->GetFramesAtIterationCap(), sequential->GetFramesAtIterationCap());
+  EXPECT_EQ(concurrent->GetFramesFittedInSubSteps(), sequential->GetFramesFittedInSubSteps());
+  EXPECT_EQ(concurrent->GetFramesNotBlended(), sequential->GetFramesNotBlended());
+  EXPECT_EQ(concurrent->GetCycleClosureError(), sequential->GetCycleClosureError());
+  EXPECT_EQ(concurrent->GetNumberOfVertexSearches(), sequential->GetNumberOfVertexSearches());
+  EXPECT_GT(concurrent->GetCycleClosureError(), 0.0);
+  // Every frame reported once per pass, each pass in its own order, from the calling thread.
+  ASSERT_EQ(events.size(), 1 + 2 * (N - 1));
+  EXPECT_EQ(events.front(), std::make_pair(TrackerType::PassType::StartFrameFit, 0u));
+  std::vector<unsigned int> forwardFrames, backwardFrames;
+  for (const auto & e : events)
+  {
+    if (e.first == TrackerType::PassType::Forward)
+      forwardFrames.push_back(e.second);
+    if (e.first == TrackerType::PassType::Backward)
+      backwardFrames.push_back(e.second);
+  }
+  EXPECT_EQ(forwardFrames, (std::vector<unsigned int>{ 1, 2, 3, 4, 5, 6, 7 }));
+  EXPECT_EQ(backwardFrames, (std::vector<unsigned int>{ 7, 6, 5, 4, 3, 2, 1 }));
+  ASSERT_FALSE(progress.empty());
+  EXPECT_FLOAT_EQ(progress.back(), 1.0f);
+  EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
+
+  // An abort asked at a backward frame stops both passes; the tracker does not hang and returns nothing partial.
+  TrackerType * aborting = concurrent;
+  concurrent->AddObserver(itk::IterationEvent(), [aborting](const itk::EventObject &) {
+    if (aborting->GetCurrentPass() == TrackerType::PassType::Backward && aborting->GetCurrentFrame() == 6)
+      aborting->AbortGenerateDataOn();
+  });
+  concurrent->Modified();
+  const std::string aborted = dbm_test::ExceptionText([&] { concurrent->Update(); });
+  EXPECT_NE(aborted.find("TemporalMeshTracker aborted before frame"), std::string::npos) << aborted;
+  concurrent->RemoveAllObservers();
+  concurrent->AbortGenerateDataOff();
+
+  // A frame that either pass may reach first (the backward pass's second) is named as damaged, whichever does.
+  source->UpdateLargestPossibleRegion();
+  auto damagedTracker = QuickTracker(Damaged(source->GetOutput(), 6, 0.0f, true), source->GetModifiablePhantom());
+  damagedTracker->ConcurrentPassesOn();
+  const std::string text = dbm_test::ExceptionText([&] { damagedTracker->Update(); });
+  EXPECT_NE(text.find("frame 6 is blank (every pixel 0): a phase is missing"), std::string::npos) << text;
 }

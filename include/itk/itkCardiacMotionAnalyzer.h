@@ -43,8 +43,9 @@ namespace itk
  * generic model with the measured cavity and wall, and configures
  * the tracker: the model's initial transform, the boundary criteria from the measured intensity levels, and
  * per-frame base planes, so that the basal rim stays at the most basal slice that holds LV cavity on both the
- * ICP and the local fit. Between Initialize() and Track() every stage can be adjusted (GetModifiableTracker,
- * GetModifiableModelSource). Quantify() measures every frame. Compute() runs the three.
+ * ICP and the local fit. The tracker runs its two passes at once (TemporalMeshTracker::ConcurrentPasses, on here:
+ * the same results in less wall time). Between Initialize() and Track() every stage can be adjusted
+ * (GetModifiableTracker, GetModifiableModelSource). Quantify() measures every frame. Compute() runs the three.
  *
  * Volumes: the cavity is the endocardium closed at its basal rim (section 6); it is also reported clipped to the
  * imaged slab (from half a slice below the first slice to half a slice above the last), and DiscSummationVolume

@@ -25,7 +25,14 @@
 #include "itkTetrahedronGeometry.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
 
 namespace itk
 {
@@ -164,22 +171,23 @@ TemporalMeshTracker<TImage4D>::GenerateInputRequestedRegion()
 
 template <typename TImage4D>
 void
-TemporalMeshTracker<TImage4D>::HoldBase(unsigned int t)
+TemporalMeshTracker<TImage4D>::HoldBase(Stages & stages, unsigned int t) const
 {
   if (!m_BasePlanes.empty())
   {
-    m_Registration->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
-    m_DeformableFilter->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
+    stages.Registration->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
+    stages.DeformableFilter->SetBasePlane(m_BasePlanes[t].Point, m_BasePlanes[t].Normal);
   }
 }
 
 template <typename TImage4D>
 auto
-TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * frame, const PositionsType & rest,
-                                   unsigned int t) -> ModelPointer
+TemporalMeshTracker<TImage4D>::Fit(Stages & stages, const ModelType * model, const FrameType * frame,
+                                   const PositionsType & rest, unsigned int t) -> ModelPointer
 {
-  m_DeformableFilter->SetImage(frame);
-  m_DeformableFilter->SetRestPositions(rest);
+  DeformableFilterType * deform = stages.DeformableFilter;
+  deform->SetImage(frame);
+  deform->SetRestPositions(rest);
   // A base plane estimated from thick slices can move by a whole slice between frames; held there at once, the
   // basal tetrahedra are crushed. So a fit that fails with base planes is tried again with the base brought to the
   // frame's plane in 2, then 4 sub-steps from the plane through the model's basal rim, each fit from the last (the
@@ -208,24 +216,24 @@ TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * fr
         if (planes)
         {
           const Plane & target = m_BasePlanes[t];
-          m_DeformableFilter->SetBasePlane(target.Point + target.Normal * (height * (parts - m) / parts),
-                                           target.Normal);
+          deform->SetBasePlane(target.Point + target.Normal * (height * (parts - m) / parts), target.Normal);
         }
-        m_DeformableFilter->SetInput(current);
-        m_DeformableFilter->Update();
-        m_IterationsPerFrame[t] += m_DeformableFilter->GetNumberOfIterations();
-        if (m_DeformableFilter->GetReachedIterationLimit() &&
-            (m_FramesAtIterationCap.empty() || m_FramesAtIterationCap.back() != t))
+        deform->SetInput(current);
+        deform->Update();
+        stages.Iterations[t] += deform->GetNumberOfIterations();
+        stages.VertexSearches += deform->GetNumberOfVertexSearches();
+        if (deform->GetReachedIterationLimit() &&
+            (stages.FramesAtIterationCap.empty() || stages.FramesAtIterationCap.back() != t))
         {
-          m_FramesAtIterationCap.push_back(t);
+          stages.FramesAtIterationCap.push_back(t);
         }
         last = ModelType::New();
-        last->DeepCopy(m_DeformableFilter->GetOutput());
+        last->DeepCopy(deform->GetOutput());
         current = last;
       }
       if (parts > 1)
       {
-        m_FramesFittedInSubSteps.push_back(t);
+        stages.FramesFittedInSubSteps.push_back(t);
       }
       return last;
     }
@@ -250,7 +258,7 @@ TemporalMeshTracker<TImage4D>::Fit(const ModelType * model, const FrameType * fr
 
 template <typename TImage4D>
 auto
-TemporalMeshTracker<TImage4D>::Track(const ModelType * previous, const PositionsType & startRest,
+TemporalMeshTracker<TImage4D>::Track(Stages & stages, const ModelType * previous, const PositionsType & startRest,
                                      const FrameType * frame, unsigned int t) -> ModelPointer
 {
   const ModelType * start = previous;
@@ -258,23 +266,24 @@ TemporalMeshTracker<TImage4D>::Track(const ModelType * previous, const Positions
   PositionsType     rest = m_RestShapeMode == RestShapeModeType::StartFrame ? startRest : PositionsType();
   if (m_GlobalRegistration)
   {
-    this->HoldBase(t);
-    m_Registration->SetInput(previous);
-    m_Registration->SetImage(frame);
-    m_Registration->SetInitialTransform(nullptr);
+    RegistrationType * registration = stages.Registration;
+    this->HoldBase(stages, t);
+    registration->SetInput(previous);
+    registration->SetImage(frame);
+    registration->SetInitialTransform(nullptr);
     try
     {
-      m_Registration->Update();
+      registration->Update();
     }
     catch (const ExceptionObject & e)
     {
       itkExceptionMacro("frame " << t << ", global registration: " << e.GetDescription());
     }
     registered = ModelType::New();
-    registered->DeepCopy(m_Registration->GetOutput());
+    registered->DeepCopy(registration->GetOutput());
     start = registered;
     // The start shape moves with the global transform, so that the elastic energy sees only local deformation.
-    const auto * transform = m_Registration->GetTransform();
+    const auto * transform = registration->GetTransform();
     for (auto & p : rest)
     {
       p = transform->TransformPoint(p);
@@ -284,7 +293,7 @@ TemporalMeshTracker<TImage4D>::Track(const ModelType * previous, const Positions
   {
     rest = TetrahedralMeshTopology::GetPositions(start);
   }
-  return this->Fit(start, frame, rest, t);
+  return this->Fit(stages, start, frame, rest, t);
 }
 
 template <typename TImage4D>
@@ -301,6 +310,7 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   m_FramesNotBlended.clear();
   m_FramesFittedInSubSteps.clear();
   m_CycleClosureError = 0.0;
+  m_NumberOfVertexSearches = 0;
 
   // Work units for progress: the start fit, N - 1 forward frames, and the backward pass (or its first frame).
   const double total = 1.0 + (N - 1) + (N > 1 ? (m_BidirectionalTracking ? N - 1 : 1) : 0);
@@ -322,9 +332,14 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   };
 
   // Each frame as it is requested: a blank or non-finite one is data missing from the study, which the fit would
-  // only report as a divergence.
-  const auto frameAt = [this](unsigned int t) {
-    auto                                  frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), t);
+  // only report as a divergence. One pass at a time reads the upstream pipeline.
+  std::mutex upstream;
+  const auto frameAt = [this, &upstream](unsigned int t) {
+    typename FrameType::Pointer frame;
+    {
+      const std::lock_guard<std::mutex> lock(upstream);
+      frame = SequenceFrameExtractor<SequenceType>::Extract(this->GetImage(), t);
+    }
     const typename FrameType::PixelType * p = frame->GetBufferPointer();
     const SizeValueType                   n = frame->GetBufferedRegion().GetNumberOfPixels();
     bool                                  blank = true;
@@ -345,13 +360,14 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   };
 
   // The start frame: the input as it is, or registered and fitted from the initial transform.
+  Stages owned{ m_Registration, m_DeformableFilter, std::vector<unsigned int>(N, 0), {}, {}, 0 };
   m_DeformableFilter->SetCollapseReferencePositions({});
   ModelPointer startFit = ModelType::New();
   {
     auto frame = frameAt(s);
     if (m_InitialTransform)
     {
-      this->HoldBase(s);
+      this->HoldBase(owned, s);
       m_Registration->SetInput(input);
       m_Registration->SetImage(frame);
       m_Registration->SetInitialTransform(m_InitialTransform);
@@ -365,11 +381,11 @@ TemporalMeshTracker<TImage4D>::GenerateData()
       }
       if (m_Registration->GetReachedIterationLimit())
       {
-        m_FramesAtIterationCap.push_back(s);
+        owned.FramesAtIterationCap.push_back(s);
       }
       auto registered = ModelType::New();
       registered->DeepCopy(m_Registration->GetOutput());
-      startFit = this->Fit(registered, frame, TetrahedralMeshTopology::GetPositions(registered), s);
+      startFit = this->Fit(owned, registered, frame, TetrahedralMeshTopology::GetPositions(registered), s);
     }
     else
     {
@@ -383,31 +399,178 @@ TemporalMeshTracker<TImage4D>::GenerateData()
   // cycle (at a 3000-step cap, degenerate in frame 0). The start fit sets it for every frame.
   m_DeformableFilter->SetCollapseReferencePositions(startPositions);
 
+  // The passes: on the owned stages one after the other, or on two clones at once (each with half the work units,
+  // since the two threads share the cores).
+  const unsigned int backwardSteps = N > 1 ? (m_BidirectionalTracking ? N - 1 : 1) : 0;
+  const bool         concurrent = m_ConcurrentPasses && backwardSteps > 1;
+  Stages             forwardStages = owned;
+  Stages             backwardStages{ m_Registration, m_DeformableFilter, std::vector<unsigned int>(N, 0), {}, {}, 0 };
+  if (concurrent)
+  {
+    for (Stages * stages : { &forwardStages, &backwardStages })
+    {
+      stages->Registration = m_Registration->Clone();
+      stages->DeformableFilter = m_DeformableFilter->Clone();
+      stages->Registration->SetNumberOfWorkUnits(std::max(1u, m_Registration->GetNumberOfWorkUnits() / 2));
+      stages->DeformableFilter->SetNumberOfWorkUnits(std::max(1u, m_DeformableFilter->GetNumberOfWorkUnits() / 2));
+    }
+  }
   std::vector<ModelPointer> forward(N), backward(N);
   forward[s] = startFit;
+  if (N > 1)
+  {
+    // A pass on its own thread updates its stages with its own copy as input: the pipeline writes to its inputs.
+    backward[s] = startFit;
+    if (concurrent)
+    {
+      backward[s] = ModelType::New();
+      backward[s]->DeepCopy(startFit);
+    }
+  }
+  // Backward from the start frame: all of it when blending, else its first frame for the closure error.
+  const auto backwardPass = [&](const std::function<bool(unsigned int)> & proceed,
+                                const std::function<void(unsigned int)> & finished) {
+    const PositionsType startRest = startPositions;
+    for (unsigned int k = 1; k <= backwardSteps; ++k)
+    {
+      const unsigned int t = (s + N - k) % N;
+      if (!proceed(t))
+      {
+        return;
+      }
+      auto frame = frameAt(t);
+      backward[t] = this->Track(backwardStages, backward[(t + 1) % N], startRest, frame, t);
+      finished(t);
+    }
+  };
+
+  // The backward pass's thread, when concurrent: it reports each frame it finishes and stops between frames when
+  // asked; the calling thread reports them (observers run on it only) and joins it on every way out.
+  std::mutex               reportMutex;
+  std::condition_variable  reported;
+  std::deque<unsigned int> finishedFrames;
+  bool                     backwardDone = false;
+  std::exception_ptr       backwardError;
+  std::atomic<bool>        stop{ false };
+  std::thread              worker;
+  struct Joiner
+  {
+    std::atomic<bool> & Stop;
+    std::thread &       Worker;
+    ~Joiner()
+    {
+      Stop = true;
+      if (Worker.joinable())
+      {
+        Worker.join();
+      }
+    }
+  } joiner{ stop, worker };
+  const auto reportBackward = [&](bool wait) {
+    for (;;)
+    {
+      std::deque<unsigned int> frames;
+      bool                     passOver;
+      {
+        std::unique_lock<std::mutex> lock(reportMutex);
+        if (wait)
+        {
+          reported.wait(lock, [&] { return backwardDone || !finishedFrames.empty(); });
+        }
+        frames.swap(finishedFrames);
+        passOver = backwardDone;
+      }
+      for (const unsigned int t : frames)
+      {
+        step(PassType::Backward, t);
+        checkAbort((t + N - 1) % N); // the pass's next frame
+      }
+      if (!wait || (passOver && frames.empty()))
+      {
+        break;
+      }
+    }
+  };
+  if (concurrent)
+  {
+    worker = std::thread([&] {
+      std::exception_ptr error;
+      try
+      {
+        backwardPass([&](unsigned int) { return !stop; },
+                     [&](unsigned int t) {
+                       const std::lock_guard<std::mutex> lock(reportMutex);
+                       finishedFrames.push_back(t);
+                       reported.notify_one();
+                     });
+      }
+      catch (...)
+      {
+        error = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(reportMutex);
+      backwardError = error;
+      backwardDone = true;
+      reported.notify_one();
+    });
+  }
+
   PositionsType startRest = startPositions;
   for (unsigned int k = 1; k < N; ++k)
   {
     const unsigned int t = (s + k) % N;
     checkAbort(t);
     auto frame = frameAt(t);
-    forward[t] = this->Track(forward[(t + N - 1) % N], startRest, frame, t);
+    forward[t] = this->Track(forwardStages, forward[(t + N - 1) % N], startRest, frame, t);
     step(PassType::Forward, t);
+    if (concurrent)
+    {
+      reportBackward(false);
+      const std::lock_guard<std::mutex> lock(reportMutex);
+      if (backwardError)
+      {
+        std::rethrow_exception(backwardError);
+      }
+    }
+  }
+  if (concurrent)
+  {
+    reportBackward(true);
+    worker.join();
+    if (backwardError)
+    {
+      std::rethrow_exception(backwardError);
+    }
+  }
+  else
+  {
+    backwardPass(
+      [&](unsigned int t) {
+        checkAbort(t);
+        return true;
+      },
+      [&](unsigned int t) { step(PassType::Backward, t); });
+  }
+  // What the fits reported, in the order of the passes one after the other.
+  for (const Stages * stages : { &forwardStages, &backwardStages })
+  {
+    for (unsigned int t = 0; t < N; ++t)
+    {
+      m_IterationsPerFrame[t] += stages->Iterations[t];
+    }
+    for (const unsigned int t : stages->FramesAtIterationCap)
+    {
+      if (m_FramesAtIterationCap.empty() || m_FramesAtIterationCap.back() != t)
+      {
+        m_FramesAtIterationCap.push_back(t);
+      }
+    }
+    m_NumberOfVertexSearches += stages->VertexSearches;
+    m_FramesFittedInSubSteps.insert(
+      m_FramesFittedInSubSteps.end(), stages->FramesFittedInSubSteps.begin(), stages->FramesFittedInSubSteps.end());
   }
   if (N > 1)
   {
-    // Backward from the start frame: all of it when blending, else its first frame for the closure error.
-    startRest = startPositions;
-    backward[s] = startFit;
-    const unsigned int steps = m_BidirectionalTracking ? N - 1 : 1;
-    for (unsigned int k = 1; k <= steps; ++k)
-    {
-      const unsigned int t = (s + N - k) % N;
-      checkAbort(t);
-      auto frame = frameAt(t);
-      backward[t] = this->Track(backward[(t + 1) % N], startRest, frame, t);
-      step(PassType::Backward, t);
-    }
     const unsigned int last = (s + N - 1) % N;
     const auto         a = TetrahedralMeshTopology::GetPositions(forward[last]);
     const auto         b = TetrahedralMeshTopology::GetPositions(backward[last]);
@@ -481,6 +644,7 @@ TemporalMeshTracker<TImage4D>::PrintSelf(std::ostream & os, Indent indent) const
   os << indent << "RestShapeMode: " << m_RestShapeMode << std::endl;
   os << indent << "GlobalRegistration: " << m_GlobalRegistration << std::endl;
   os << indent << "BidirectionalTracking: " << m_BidirectionalTracking << std::endl;
+  os << indent << "ConcurrentPasses: " << m_ConcurrentPasses << std::endl;
   os << indent << "InitialTransform: " << (m_InitialTransform ? "set" : "none") << std::endl;
   os << indent << "BasePlanes: " << m_BasePlanes.size() << std::endl;
   os << indent << "CycleClosureError: " << m_CycleClosureError << " mm" << std::endl;

@@ -57,12 +57,14 @@ ExactEjectionFraction(SourceType * source)
 }
 
 // The local fit as the case asks: argument 2 is its MatchReuseDistance in micrometres (0: every vertex searched at
-// every step). Counts the vertex searches of every fit it runs.
+// every step), argument 3 whether the tracker runs its two passes at once (1, the analyzer's default) or one after
+// the other (0). Counts the vertex searches of every fit the owned filter runs (the baseline's).
 void
 ConfigureFit(benchmark::State & state, AnalyzerType * analyzer, unsigned long & searches)
 {
   auto * deform = analyzer->GetModifiableTracker()->GetModifiableDeformableFilter();
   deform->SetMatchReuseDistance(1e-3 * static_cast<double>(state.range(2)));
+  analyzer->GetModifiableTracker()->SetConcurrentPasses(state.range(3) != 0);
   deform->AddObserver(itk::EndEvent(), [deform, &searches](const itk::EventObject &) {
     searches += deform->GetNumberOfVertexSearches();
   });
@@ -112,6 +114,7 @@ BM_Tracker_Module(benchmark::State & state)
     steps = 0;
     for (const auto n : analyzer->GetModifiableTracker()->GetIterationsPerFrame())
       steps += n;
+    searches = analyzer->GetModifiableTracker()->GetNumberOfVertexSearches(); // its clones' too
     state.ResumeTiming();
   }
   SetCounters(state, frames, sequence, ef, exact, steps, searches);
@@ -176,11 +179,12 @@ namespace
 {
 // Arguments: frames; whether the phantom is streamed (1: each frame rendered when the stage asks for it, inside the
 // timing, and only one frame buffered at a time) or rendered whole before the timing (0); the local fit's
-// MatchReuseDistance in micrometres (0 by default; 50, a tenth of the profile step).
+// MatchReuseDistance in micrometres (0 by default; 50, a tenth of the profile step); the tracker's passes one after
+// the other (0) or at once (1; the baseline fits its frames one after the other either way).
 void
 TrackerCases(benchmark::internal::Benchmark * b)
 {
-  b->Args({ 15, 0, 0 })->Args({ 15, 0, 50 })->Args({ 15, 1, 0 });
+  b->Args({ 15, 0, 0, 0 })->Args({ 15, 0, 0, 1 })->Args({ 15, 0, 50, 0 })->Args({ 15, 1, 0, 1 });
   b->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 }
 } // namespace
