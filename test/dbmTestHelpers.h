@@ -21,6 +21,8 @@
 // Small fixtures shared by the test files: known meshes and scratch paths.
 
 #include "itkCommand.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "itkProcessObject.h"
 #include "itkBiomechanicalModel.h"
 #include "itkTetrahedronGeometry.h"
@@ -34,6 +36,23 @@ namespace dbm_test
 {
 using ModelType = itk::BiomechanicalModel;
 using PointType = ModelType::PointType;
+
+/** A copy of the image with value at the voxels whose index satisfies damaged(index): data missing from a study
+ * (blank or non-finite slices and frames). */
+template <typename TImage, typename TPredicate>
+typename TImage::Pointer
+WithVoxelsSet(const TImage * image, const TPredicate & damaged, typename TImage::PixelType value)
+{
+  auto copy = TImage::New();
+  copy->CopyInformation(image);
+  copy->SetRegions(image->GetLargestPossibleRegion());
+  copy->Allocate();
+  itk::ImageRegionConstIterator<TImage>     from(image, image->GetLargestPossibleRegion());
+  itk::ImageRegionIteratorWithIndex<TImage> to(copy, copy->GetLargestPossibleRegion());
+  for (; !to.IsAtEnd(); ++to, ++from)
+    to.Set(damaged(to.GetIndex()) ? value : from.Get());
+  return copy;
+}
 
 /** Unit cube [0,1]^3 (scaled, shifted) split into six positively oriented tetrahedra around the diagonal 0-7
  * (Kuhn subdivision); vertex i is at ((i & 1), (i >> 1) & 1, (i >> 2) & 1). */

@@ -19,7 +19,6 @@
 #include "dbmSunnybrook.h"
 #include "dbmTestHelpers.h"
 #include "itkCardiacPhantomImageSource.h"
-#include "itkImageRegionIteratorWithIndex.h"
 #include "itkLeftVentricleInitializer.h"
 #include "itkLeftVentricleModelSource.h"
 #include "itkVentricularFunction.h"
@@ -493,16 +492,14 @@ TEST(LeftVentricleInitializer, MissingImagesAreErrors)
   source->SetGridPreset(SourceType::GridPresetType::BFFE256x256x18);
   const auto sequence = Render(source, false);
   const auto size = sequence->GetLargestPossibleRegion().GetSize();
+  // blank(slice, frame)
   const auto blanked = [&](const std::function<bool(unsigned int, unsigned int)> & blank, float value) {
-    auto copy = SequenceType::New();
-    copy->CopyInformation(sequence);
-    copy->SetRegions(sequence->GetLargestPossibleRegion());
-    copy->Allocate();
-    itk::ImageRegionConstIterator<SequenceType>     from(sequence, sequence->GetLargestPossibleRegion());
-    itk::ImageRegionIteratorWithIndex<SequenceType> to(copy, copy->GetLargestPossibleRegion());
-    for (; !to.IsAtEnd(); ++to, ++from)
-      to.Set(blank(to.GetIndex()[2], to.GetIndex()[3]) ? value : from.Get());
-    return copy;
+    return dbm_test::WithVoxelsSet(
+      sequence.GetPointer(),
+      [&](const SequenceType::IndexType & i) {
+        return blank(static_cast<unsigned int>(i[2]), static_cast<unsigned int>(i[3]));
+      },
+      value);
   };
   const auto computed = [](const SequenceType * s) {
     auto initializer = InitializerType::New();

@@ -24,7 +24,6 @@
 #include <gtest/gtest.h>
 
 #include "itkCommand.h"
-#include "itkImageRegionIteratorWithIndex.h"
 
 #include <algorithm>
 #include <cmath>
@@ -64,17 +63,12 @@ protected:
 SequenceType::Pointer
 Damaged(const SequenceType * study, unsigned int frame, float value, bool wholeFrame)
 {
-  auto damaged = SequenceType::New();
-  damaged->CopyInformation(study);
-  damaged->SetRegions(study->GetLargestPossibleRegion());
-  damaged->Allocate();
-  itk::ImageRegionConstIterator<SequenceType>     from(study, damaged->GetLargestPossibleRegion());
-  itk::ImageRegionIteratorWithIndex<SequenceType> to(damaged, damaged->GetLargestPossibleRegion());
-  for (; !to.IsAtEnd(); ++to, ++from)
-    to.Set(to.GetIndex()[3] == static_cast<itk::IndexValueType>(frame) && (wholeFrame || to.GetIndex()[0] == 5)
-             ? value
-             : from.Get());
-  return damaged;
+  return dbm_test::WithVoxelsSet(
+    study,
+    [&](const SequenceType::IndexType & i) {
+      return i[3] == static_cast<itk::IndexValueType>(frame) && (wholeFrame || i[0] == 5);
+    },
+    value);
 }
 
 // A quick tracker on the SPECT phantom (8 frames of 64^3): few steps, the same for every run.

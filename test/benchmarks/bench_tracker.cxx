@@ -58,16 +58,13 @@ ExactEjectionFraction(SourceType * source)
 
 // The local fit as the case asks: argument 2 is its MatchReuseDistance in micrometres (0: every vertex searched at
 // every step), argument 3 whether the tracker runs its two passes at once (1, the analyzer's default) or one after
-// the other (0). Counts the vertex searches of every fit the owned filter runs (the baseline's).
+// the other (0).
 void
-ConfigureFit(benchmark::State & state, AnalyzerType * analyzer, unsigned long & searches)
+ConfigureFit(benchmark::State & state, AnalyzerType * analyzer)
 {
   auto * deform = analyzer->GetModifiableTracker()->GetModifiableDeformableFilter();
   deform->SetMatchReuseDistance(1e-3 * static_cast<double>(state.range(2)));
   analyzer->GetModifiableTracker()->SetConcurrentPasses(state.range(3) != 0);
-  deform->AddObserver(itk::EndEvent(), [deform, &searches](const itk::EventObject &) {
-    searches += deform->GetNumberOfVertexSearches();
-  });
 }
 
 void
@@ -102,8 +99,7 @@ BM_Tracker_Module(benchmark::State & state)
     auto analyzer = AnalyzerType::New();
     analyzer->SetSequence(source->GetOutput());
     analyzer->Initialize();
-    searches = 0;
-    ConfigureFit(state, analyzer, searches);
+    ConfigureFit(state, analyzer);
     state.ResumeTiming();
     analyzer->Track();
     state.PauseTiming();
@@ -140,14 +136,14 @@ BM_Tracker_IndependentFits(benchmark::State & state)
     auto analyzer = AnalyzerType::New();
     analyzer->SetSequence(source->GetOutput());
     analyzer->Initialize();
-    searches = 0;
-    ConfigureFit(state, analyzer, searches);
+    ConfigureFit(state, analyzer);
     auto * tracker = analyzer->GetModifiableTracker();
     auto * registration = tracker->GetModifiableRegistration();
     auto * deform = tracker->GetModifiableDeformableFilter();
     state.ResumeTiming();
     std::vector<double> volumes;
     steps = 0;
+    searches = 0;
     for (unsigned int t = 0; t < frames; ++t)
     {
       auto         frame = itk::SequenceFrameExtractor<SequenceType>::Extract(source->GetOutput(), t);
@@ -162,6 +158,7 @@ BM_Tracker_IndependentFits(benchmark::State & state)
       deform->SetBasePlane(plane.Point, plane.Normal);
       deform->Update();
       steps += deform->GetNumberOfIterations();
+      searches += deform->GetNumberOfVertexSearches();
       const itk::TetrahedralMeshTopology topology(deform->GetOutput());
       volumes.push_back(itk::VentricularFunction::CavityVolume(deform->GetOutput(), topology));
     }
